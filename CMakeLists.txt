@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because CMake's FindHDF5 needs it.
+project(grainlab VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GRAINLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GRAINLAB_NATIVE "Tune for the building machine (-march=native)" ON)
+option(GRAINLAB_WERROR "Treat warnings as errors" OFF)
+option(GRAINLAB_TESTS "Build the tests" ON)
+option(GRAINLAB_BENCH "Build the benchmarks" ON)
+
+# Warnings for our own targets only (third-party headers come in as SYSTEM).
+add_library(grainlab_warnings INTERFACE)
+target_compile_options(grainlab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                       $<$<BOOL:${GRAINLAB_WERROR}>:-Werror>)
+if(GRAINLAB_NATIVE AND NOT GRAINLAB_SANITIZE)
+  add_compile_options(-march=native)
+endif()
+if(GRAINLAB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(lua-bindings)
+
+if(GRAINLAB_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GRAINLAB_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,19 @@
+# The engine: no Lua, VTK or HDF5 in here.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_library(grainlab_core STATIC
+  broad_phase.cpp
+  contact_kernels.cpp
+  disks.cpp
+  fill.cpp
+  integrator.cpp
+  material.cpp
+  measure.cpp
+  scene.cpp
+  state_hash.cpp
+  stepper.cpp
+  time_step.cpp
+  wall.cpp
+)
+target_include_directories(grainlab_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(grainlab_core PUBLIC Eigen3::Eigen PRIVATE grainlab_warnings)

@@ -1,0 +1,39 @@
+// Broad phase: a uniform grid binned by counting sort, from which the Verlet
+// candidate lists are built (every pair closer than the skin). Cost O(N).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/contacts.hpp"
+#include "core/disks.hpp"
+#include "core/wall.hpp"
+
+namespace grainlab {
+
+class BroadPhase {
+public:
+    // Fill `disk_pairs` (sorted by (i, j)) and `wall_pairs` (sorted by (wall, disk))
+    // with every candidate whose gap is below `skin`. Throws RunError when a
+    // centre is not finite (the first place a blown-up state shows).
+    void build(const DiskStore& disks, const std::vector<Wall>& walls, double skin,
+               std::vector<DiskPair>& disk_pairs, std::vector<WallPair>& wall_pairs);
+
+    // Rows in Z-order of their grid cells (rows in a cell ascending): the
+    // order to store disks in so that neighbours sit close in memory.
+    std::vector<std::uint32_t> spatial_order(const DiskStore& disks, double skin);
+
+private:
+    static double cell_size(const DiskStore& disks, double skin);
+    void bin(const DiskStore& disks, double cell);
+    std::size_t cell_of(double x, double y) const;
+
+    double x0_ = 0, y0_ = 0, inv_cell_ = 1;
+    std::int64_t nx_ = 1, ny_ = 1;
+    std::vector<std::uint32_t> cell_start_;   // CSR offsets, size cells + 1
+    std::vector<std::uint32_t> cell_items_;   // disk rows grouped by cell
+    std::vector<std::uint32_t> cell_of_disk_;
+    std::vector<std::uint32_t> scratch_;
+};
+
+}  // namespace grainlab

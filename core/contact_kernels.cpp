@@ -1,0 +1,186 @@
+#include "core/contact_kernels.hpp"
+
+#include <cmath>
+
+#include "core/effects.hpp"
+
+namespace grainlab {
+
+namespace {
+
+// Normal force with the dashpot: c = 2 z sqrt(m_eff kn), on the approach speed
+// at the last half step. The dashpot may pull (as PFC's default full-normal
+// mode); the elastic part alone caps slip. Its work over [n-1, n] is taken by
+// the trapezoid rule, v(n-1/2) (F(n-1) + F(n)) dt / 2, the same rule under
+// which the leapfrog kinetic energy balances exactly; `last` keeps F(n-1).
+template <unsigned E>
+inline double dashpot_force(double kn, double z, double m_eff, double v_approach, double dt, double& last,
+                            double& dissipated) {
+    const double f = 2.0 * z * std::sqrt(m_eff * kn) * v_approach;
+    if constexpr (has(E, kTrackEnergy)) {
+        dissipated += 0.5 * dt * v_approach * (last + f);
+        last = f;
+    } else {
+        (void)dt, (void)last, (void)dissipated;
+    }
+    return f;
+}
+
+template <unsigned E>
+struct DiskContact {
+    static void run(const DiskContactArgs& a) {
+        const DiskKin* kin = a.kin;
+        Load* load = a.load;
+        const DiskPair* pairs = a.pairs->pairs.data();
+        double* shear = a.pairs->shear.data();
+        double* dashpot = a.pairs->dashpot.data();
+        const std::size_t n = a.pairs->size();
+        const double dt = a.dt;
+        double elastic = 0.0, slip = 0.0, viscous = 0.0;
+        for (std::size_t k = 0; k < n; ++k) {
+            const std::uint32_t i = pairs[k].i, j = pairs[k].j;
+            const DiskKin& A = kin[i];
+            const DiskKin& B = kin[j];
+            const double dx = B.x - A.x, dy = B.y - A.y, reach = A.r + B.r;
+            const double d2 = dx * dx + dy * dy;
+            if (d2 >= reach * reach) {
+                if constexpr (has(E, kFriction)) shear[k] = 0.0;
+                if constexpr (has(E, kViscous) && has(E, kTrackEnergy)) {
+                    // The contact ended in the last step: its last dashpot force F(n-1) still
+                    // worked over [n-1, n], trapezoid with F(n) = 0. Without this term the
+                    // ledger missed ~z w dt of every collision's energy (-10% imbalance at
+                    // the automatic step, O(dt)).
+                    if (dashpot[k] != 0.0)
+                        viscous += 0.5 * dt * ((A.vx - B.vx) * dx + (A.vy - B.vy) * dy) / std::sqrt(d2) * dashpot[k];
+                    dashpot[k] = 0.0;
+                }
+                continue;
+            }
+            const double d = std::sqrt(d2), inv_d = 1.0 / d;
+            const double nx = dx * inv_d, ny = dy * inv_d, overlap = reach - d;
+            const PairCoefficients& c = a.coeff[A.mat * a.materials + B.mat];
+            const double fe = c.kn * overlap;
+            const double rvx = A.vx - B.vx, rvy = A.vy - B.vy;
+            double fn = fe;
+            if constexpr (has(E, kViscous))
+                fn += dashpot_force<E>(c.kn, c.damping_ratio, A.m * B.m / (A.m + B.m), rvx * nx + rvy * ny, dt,
+                                       dashpot[k], viscous);
+            double fx = -fn * nx, fy = -fn * ny;
+            if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * fe * fe / c.kn;
+            if constexpr (has(E, kFriction)) {
+                const double bi = A.r - 0.5 * overlap, bj = B.r - 0.5 * overlap;
+                double s = 0.0;
+                if (c.ks > 0.0) {
+                    const double vt = -rvx * ny + rvy * nx + A.w * bi + B.w * bj;
+                    s = shear_update(shear[k], c.ks, vt, dt, c.friction * fe, slip);
+                    if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * s * s / c.ks;
+                }
+                shear[k] = s;
+                fx -= s * ny;
+                fy += s * nx;
+                load[i].t += bi * s;
+                load[j].t += bj * s;
+            }
+            load[i].fx += fx;
+            load[i].fy += fy;
+            load[j].fx -= fx;
+            load[j].fy -= fy;
+        }
+        if constexpr (has(E, kTrackEnergy)) {
+            a.energy->elastic += elastic;
+            a.energy->friction += slip;
+            a.energy->viscous_damping += viscous;
+        }
+    }
+};
+
+template <unsigned E>
+struct WallContact {
+    static void run(const WallContactArgs& a) {
+        const DiskKin* kin = a.kin;
+        Load* load = a.load;
+        Wall* walls = a.walls->data();
+        const WallPair* pairs = a.pairs->pairs.data();
+        double* shear = a.pairs->shear.data();
+        double* dashpot = a.pairs->dashpot.data();
+        const std::size_t n = a.pairs->size();
+        const double dt = a.dt;
+        double elastic = 0.0, slip = 0.0, viscous = 0.0;
+        for (std::size_t k = 0; k < n; ++k) {
+            const DiskKin& D = kin[pairs[k].disk];
+            Wall& W = walls[pairs[k].wall];
+            const Vec2 centre{D.x, D.y};
+            const Vec2 q = closest_on_segment(W.a, W.b, centre);
+            Vec2 delta = q - centre;
+            const double d2 = dot(delta, delta);
+            if (d2 >= D.r * D.r) {
+                if constexpr (has(E, kFriction)) shear[k] = 0.0;
+                if constexpr (has(E, kViscous) && has(E, kTrackEnergy)) {
+                    // The last dashpot force's work over the step in which the contact ended
+                    // (see the disk-disk kernel).
+                    if (dashpot[k] != 0.0) {
+                        const Vec2 vw = W.velocity_at(q);
+                        viscous += 0.5 * dt * dot(Vec2{D.vx, D.vy} - vw, delta) / std::sqrt(d2) * dashpot[k];
+                    }
+                    dashpot[k] = 0.0;
+                }
+                continue;
+            }
+            double d = std::sqrt(d2);
+            Vec2 nrm;
+            if (d > 1e-12 * D.r) {
+                nrm = (1.0 / d) * delta;
+            } else {
+                // Centre on the wall line: push along the wall's normal, towards its left side.
+                const Vec2 along = W.b - W.a;
+                nrm = (-1.0 / norm(along)) * perp(along);
+                d = 0.0;
+            }
+            const double overlap = D.r - d, arm = D.r - 0.5 * overlap;
+            const Vec2 cp = centre + arm * nrm;
+            const Vec2 vw = W.velocity_at(cp);
+            const double rvx = D.vx - vw.x, rvy = D.vy - vw.y;
+            const PairCoefficients& c = a.coeff[D.mat * a.materials + W.mat];
+            const double fe = c.kn * overlap;
+            double fn = fe;
+            if constexpr (has(E, kViscous))
+                fn += dashpot_force<E>(c.kn, c.damping_ratio, D.m, rvx * nrm.x + rvy * nrm.y, dt, dashpot[k],
+                                       viscous);
+            double fx = -fn * nrm.x, fy = -fn * nrm.y;
+            if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * fe * fe / c.kn;
+            if constexpr (has(E, kFriction)) {
+                double s = 0.0;
+                if (c.ks > 0.0) {
+                    const double vt = -rvx * nrm.y + rvy * nrm.x + D.w * arm;
+                    s = shear_update(shear[k], c.ks, vt, dt, c.friction * fe, slip);
+                    if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * s * s / c.ks;
+                }
+                shear[k] = s;
+                fx -= s * nrm.y;
+                fy += s * nrm.x;
+                load[pairs[k].disk].t += arm * s;
+            }
+            load[pairs[k].disk].fx += fx;
+            load[pairs[k].disk].fy += fy;
+            W.force.x -= fx;
+            W.force.y -= fy;
+            W.moment -= cross(cp - W.pivot, {fx, fy});
+        }
+        if constexpr (has(E, kTrackEnergy)) {
+            a.energy->elastic += elastic;
+            a.energy->friction += slip;
+            a.energy->viscous_damping += viscous;
+        }
+    }
+};
+
+constexpr auto kDiskKernels = kernel_table<DiskContact, kContactEffectBits>();
+constexpr auto kWallKernels = kernel_table<WallContact, kContactEffectBits>();
+constexpr unsigned kContactMask = (1u << kContactEffectBits) - 1;
+
+}  // namespace
+
+DiskContactFn disk_contact_kernel(unsigned effects) { return kDiskKernels[effects & kContactMask]; }
+WallContactFn wall_contact_kernel(unsigned effects) { return kWallKernels[effects & kContactMask]; }
+
+}  // namespace grainlab

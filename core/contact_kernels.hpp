@@ -1,0 +1,65 @@
+// The contact law for disk-disk and disk-wall candidates, one template per
+// pair type over the effect mask. Stateless apart from the explicit inputs:
+// geometry and velocities in, forces into Load, shear state updated in place.
+//
+// Conventions: n points from body i to body j (from the disk to the wall);
+// t = perp(n); the shear force s acts on i along +t and on j along -t; the
+// normal force fn >= 0 (elastic part) pushes i along -n.
+#pragma once
+
+#include <vector>
+
+#include "core/contacts.hpp"
+#include "core/disks.hpp"
+#include "core/energy.hpp"
+#include "core/material.hpp"
+#include "core/wall.hpp"
+
+namespace grainlab {
+
+struct ContactArgs {
+    const DiskKin* kin;
+    Load* load;
+    const PairCoefficients* coeff;   // [mat_a * materials + mat_b]
+    unsigned materials;
+    double dt;
+    EnergyStep* energy;
+};
+
+struct DiskContactArgs : ContactArgs {
+    DiskPairs* pairs;
+};
+
+struct WallContactArgs : ContactArgs {
+    WallPairs* pairs;
+    std::vector<Wall>* walls;
+};
+
+using DiskContactFn = void (*)(const DiskContactArgs&);
+using WallContactFn = void (*)(const WallContactArgs&);
+
+// Number of effect bits the contact kernels are specialised on.
+constexpr unsigned kContactEffectBits = 3;   // kFriction, kViscous, kTrackEnergy
+DiskContactFn disk_contact_kernel(unsigned effects);
+WallContactFn wall_contact_kernel(unsigned effects);
+
+// The shear update shared by both pair types: incremental spring, Coulomb cap.
+// Returns the new shear force; adds the slip work to `slip_energy`.
+// Slip work: the leapfrog kinetic energy takes the shear force's work by the
+// trapezoid rule, (s_old + s_new) / 2 * vt dt, so the loss that closes the
+// ledger exactly is (s_old + s_new) (s_trial - s_new) / (2 ks), i.e.
+// (sign * s_old + cap) (|s_trial| - cap) / (2 ks). (It equals cap (|s_trial| -
+// cap) / ks only in steady sliding, s_old = s_new; using that always left an
+// O(dt) error, e.g. 15% of the friction loss in oblique collisions at w dt = 0.1.)
+inline double shear_update(double s, double ks, double vt, double dt, double cap, double& slip_energy) {
+    const double s_old = s;
+    s -= ks * vt * dt;
+    const double mag = s < 0 ? -s : s;
+    if (mag > cap) {
+        slip_energy += ((s < 0 ? -s_old : s_old) + cap) * (mag - cap) / (2.0 * ks);
+        s = s < 0 ? -cap : cap;
+    }
+    return s;
+}
+
+}  // namespace grainlab

@@ -1,0 +1,94 @@
+#include "core/fill.hpp"
+
+#include <cmath>
+#include <array>
+#include <unordered_map>
+
+#include "core/error.hpp"
+#include "core/random.hpp"
+
+namespace grainlab {
+
+namespace {
+
+// Occupancy grid with cells of one largest diameter: an overlap can only come
+// from the 3x3 block around a candidate.
+class OccupancyGrid {
+public:
+    OccupancyGrid(double x0, double y0, double cell) : x0_(x0), y0_(y0), cell_(cell) {}
+    void insert(Vec2 c, double r) {
+        cells_[key(c)].push_back({c.x, c.y, r});
+    }
+    bool free(Vec2 c, double r) const {
+        const auto [cx, cy] = index(c);
+        for (std::int64_t y = cy - 1; y <= cy + 1; ++y)
+            for (std::int64_t x = cx - 1; x <= cx + 1; ++x) {
+                const auto it = cells_.find(pack(x, y));
+                if (it == cells_.end()) continue;
+                for (const auto& d : it->second) {
+                    const double dx = d[0] - c.x, dy = d[1] - c.y, s = d[2] + r;
+                    if (dx * dx + dy * dy < s * s) return false;
+                }
+            }
+        return true;
+    }
+
+private:
+    std::pair<std::int64_t, std::int64_t> index(Vec2 c) const {
+        return {std::int64_t(std::floor((c.x - x0_) / cell_)), std::int64_t(std::floor((c.y - y0_) / cell_))};
+    }
+    static std::uint64_t pack(std::int64_t x, std::int64_t y) {
+        return (std::uint64_t(std::uint32_t(x)) << 32) | std::uint32_t(y);
+    }
+    std::uint64_t key(Vec2 c) const {
+        const auto [x, y] = index(c);
+        return pack(x, y);
+    }
+    double x0_, y0_, cell_;
+    std::unordered_map<std::uint64_t, std::vector<std::array<double, 3>>> cells_;
+};
+
+}  // namespace
+
+std::vector<std::uint32_t> fill_disks(Scene& scene, const FillDef& def) {
+    const char* where = "fill";
+    require(def.rmin > 0 && std::isfinite(def.rmin), where, "radius min", "> 0", def.rmin);
+    require(def.rmax >= def.rmin && std::isfinite(def.rmax), where, "radius max", ">= radius min", def.rmax);
+    require(def.xmax - def.xmin > 2 * def.rmax, where, "region width", "> the largest diameter",
+            def.xmax - def.xmin);
+    require(def.ymax - def.ymin > 2 * def.rmax, where, "region height", "> the largest diameter",
+            def.ymax - def.ymin);
+    require(def.material < scene.materials().size(), where, "material", "an existing material", def.material);
+
+    double rbig = def.rmax;
+    for (const DiskKin& d : scene.disks().kin) rbig = std::max(rbig, d.r);
+    OccupancyGrid grid(def.xmin, def.ymin, 2.0 * rbig);
+    for (const DiskKin& d : scene.disks().kin) grid.insert({d.x, d.y}, d.r);
+
+    Random rng(def.seed);
+    const std::size_t attempts = def.max_attempts ? def.max_attempts : 100000;
+    std::vector<std::uint32_t> ids;
+    ids.reserve(def.count);
+    for (std::size_t n = 0; n < def.count; ++n) {
+        const double r = rng.uniform(def.rmin, def.rmax);
+        bool placed = false;
+        for (std::size_t a = 0; a < attempts && !placed; ++a) {
+            const Vec2 c{rng.uniform(def.xmin + r, def.xmax - r), rng.uniform(def.ymin + r, def.ymax - r)};
+            if (!grid.free(c, r)) continue;
+            grid.insert(c, r);
+            DiskDef d;
+            d.x = c.x;
+            d.y = c.y;
+            d.radius = r;
+            d.material = def.material;
+            ids.push_back(scene.add_disk(d));
+            placed = true;
+        }
+        if (!placed)
+            throw InputError(message(where, ": placed only ", n, " of ", def.count, " disks after ", attempts,
+                                     " attempts for the next one; enlarge the region or lower count"));
+    }
+    return ids;
+}
+
+}  // namespace grainlab

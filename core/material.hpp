@@ -1,0 +1,46 @@
+// Materials are per body (PFC's linear model): a contact combines the two
+// bodies' stiffnesses in series and takes the smaller friction.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace grainlab {
+
+struct Material {
+    double density = 2650.0;      // kg/m^3 (disks have unit thickness)
+    double kn = 5.0e8;            // normal stiffness of the body [N/m]
+    double ks = 2.5e8;            // shear stiffness of the body [N/m]
+    double friction = 0.5;        // Coulomb sliding friction coefficient
+    double damping_ratio = 0.0;   // viscous normal damping, fraction of critical
+    std::string name;
+};
+
+void validate(const Material& m, const char* where);
+
+// Coefficients of the contact law for one pair of materials, precomputed so
+// that the contact loop reads them from a table instead of combining them.
+struct PairCoefficients {
+    double kn = 0.0, ks = 0.0, friction = 0.0, damping_ratio = 0.0;
+};
+
+inline double series(double a, double b) { return a * b / (a + b); }
+
+PairCoefficients combine(const Material& a, const Material& b);
+
+// Square table of pair coefficients indexed [a * count + b].
+struct MaterialTable {
+    std::vector<Material> materials;
+    std::vector<PairCoefficients> pairs;   // disk-disk
+    std::size_t add(const Material& m);    // returns the index
+    void replace(std::size_t index, const Material& m);
+    const PairCoefficients& pair(std::uint32_t a, std::uint32_t b) const {
+        return pairs[a * materials.size() + b];
+    }
+    std::size_t size() const { return materials.size(); }
+    bool any_friction() const;
+    bool any_viscous() const;
+};
+
+}  // namespace grainlab

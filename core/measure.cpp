@@ -1,0 +1,28 @@
+#include "core/measure.hpp"
+
+namespace grainlab {
+
+double kinetic_energy(const Scene& scene) {
+    const DiskStore& d = scene.disks();
+    double e = 0.0;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+        const DiskKin& q = d.kin[k];
+        e += 0.5 * (q.m * (q.vx * q.vx + q.vy * q.vy) + q.w * q.w / d.inv_inertia[k]);
+    }
+    return e;
+}
+
+ContactCounts contact_counts(const Scene& scene) {
+    ContactCounts c;
+    for (const ContactInfo& info : scene.contacts()) (info.body_b < 0 ? c.disk_wall : c.disk_disk) += 1;
+    return c;
+}
+
+double coordination_number(const Scene& scene) {
+    const std::size_t n = scene.disks().size();
+    if (n == 0) return 0.0;
+    const ContactCounts c = contact_counts(scene);
+    return double(2 * c.disk_disk + c.disk_wall) / double(n);
+}
+
+}  // namespace grainlab

@@ -1,0 +1,143 @@
+// A scene: materials, disks, walls, the candidate pairs with their contact
+// state, and the step pipeline. Bodies and walls are reached through stable
+// ids (creation order, never reused); rows are an internal detail.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/broad_phase.hpp"
+#include "core/contacts.hpp"
+#include "core/disks.hpp"
+#include "core/energy.hpp"
+#include "core/material.hpp"
+#include "core/time_step.hpp"
+#include "core/wall.hpp"
+
+namespace grainlab {
+
+struct SceneSettings {
+    Vec2 gravity{0.0, 0.0};      // [m/s^2]
+    double local_damping = 0.0;  // Cundall's alpha, in [0, 1)
+    double dt = 0.0;             // > 0: fixed step [s]; 0: automatic
+    double dt_safety = 0.8;      // automatic step = safety * critical (Gershgorin) bound
+    double skin = -1.0;          // Verlet skin [m]; < 0: 0.2 x mean radius at the first step
+    bool track_energy = false;
+};
+
+void validate(const SceneSettings& s, const char* where);
+
+struct DiskDef {
+    double x = 0, y = 0, radius = 0;
+    double vx = 0, vy = 0, omega = 0;
+    std::uint32_t material = 0;
+    std::uint32_t fixity = kFreeAll;
+};
+
+struct WallDef {
+    Vec2 a, b;
+    Vec2 velocity;
+    double omega = 0.0;
+    std::optional<Vec2> pivot;   // default: the midpoint
+    std::uint32_t material = 0;
+};
+
+// One active contact, for output and measurements.
+struct ContactInfo {
+    std::uint32_t body_a;        // id
+    std::int64_t body_b;         // id, or -1 - wall id for a wall contact
+    Vec2 point, normal;          // normal from a to b
+    Vec2 from, to;               // centre of a; centre of b or the point on the wall
+    double fn, fs;               // elastic normal force (>= 0), shear force
+};
+
+struct StageTimes {
+    double broad_phase = 0, contacts = 0, integrate = 0, walls = 0;
+    std::uint64_t rebuilds = 0;
+};
+
+class Scene {
+public:
+    explicit Scene(SceneSettings settings = {});
+
+    // --- building ---
+    std::uint32_t add_material(const Material& m);
+    std::uint32_t add_disk(const DiskDef& def);
+    std::uint32_t add_wall(const WallDef& def);
+    void remove_disk(std::uint32_t id);
+
+    // --- stepping ---
+    void step(std::uint64_t n = 1);
+    double dt() const { return dt_; }
+    std::uint64_t steps() const { return step_count_; }
+    double time() const { return time_; }
+    StepBound step_bound();   // rebuilds the pair list if needed
+
+    // --- state access by id ---
+    bool has_disk(std::uint32_t id) const;
+    std::size_t disk_row(std::uint32_t id) const;   // throws InputError for a bad id
+    const DiskStore& disks() const { return disks_; }
+    DiskStore& disks_mutable();                      // marks pair list dirty
+    // Velocities change no geometry: no rebuild.
+    void set_velocity(std::uint32_t id, Vec2 v);
+    void set_omega(std::uint32_t id, double w);
+    std::size_t wall_index(std::uint32_t id) const;
+    const std::vector<Wall>& walls() const { return walls_; }
+    Wall& wall(std::uint32_t id);                    // velocity and omega may be set
+    const MaterialTable& materials() const { return materials_; }
+    const SceneSettings& settings() const { return settings_; }
+    // Multiply every disk's radius by `factor`, with mass and inertia to match
+    // (radius expansion). Contact state is kept.
+    void scale_radii(double factor);
+    // Replace material `index` (e.g. switch friction off to relax a sample).
+    void set_material(std::uint32_t index, const Material& m);
+    void set_gravity(Vec2 g) { settings_.gravity = g; }
+    void set_local_damping(double alpha);
+    void set_track_energy(bool on);
+
+    // --- derived quantities ---
+    std::vector<ContactInfo> contacts() const;
+    std::size_t contact_count() const;
+    const EnergyLedger& energy() const { return energy_; }
+    double skin() const { return skin_; }
+    const DiskPairs& disk_pairs() const { return disk_pairs_; }
+    const WallPairs& wall_pairs() const { return wall_pairs_; }
+    const StageTimes& stage_times() const { return times_; }
+    unsigned effects() const;   // the Effect mask the next step will use (valid after a rebuild)
+
+private:
+    void rebuild();
+    void sort_by_cell();
+    bool needs_rebuild(double max_disk_d2) const;
+    void choose_step();
+    void advance_walls(EnergyStep& e);
+    void begin_energy_tracking();
+
+    SceneSettings settings_;
+    MaterialTable materials_;
+    DiskStore disks_;
+    std::vector<Wall> walls_;
+    std::vector<std::size_t> row_of_id_;   // kNoRow once removed
+    std::uint32_t next_wall_id_ = 0;
+    BroadPhase broad_;
+    DiskPairs disk_pairs_;
+    WallPairs wall_pairs_;
+    std::vector<DiskPair> fresh_disk_pairs_;
+    std::vector<WallPair> fresh_wall_pairs_;
+    bool dirty_ = true;
+    bool energy_started_ = false;
+    bool any_fixed_ = false;   // refreshed by rebuild(), which any change of fixity triggers
+    double skin_ = 0.0;
+    double dt_ = 0.0, dt_prev_ = 0.0;
+    std::uint64_t step_count_ = 0;
+    double time_ = 0.0;
+    EnergyLedger energy_;
+    StageTimes times_;
+
+    static constexpr std::size_t kNoRow = std::numeric_limits<std::size_t>::max();
+};
+
+}  // namespace grainlab

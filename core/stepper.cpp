@@ -1,0 +1,154 @@
+// The step pipeline, in its fixed order:
+//   contact laws (disk-disk, disk-wall; loads onto disks and walls)
+//   -> integration (leapfrog, with the scene's damping and gravity)
+//   -> wall kinematics -> energy ledger -> pair-list check (rebuild, time step).
+// Kernels are picked once per call of step() for the scene's effect set.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "core/contact_kernels.hpp"
+#include "core/effects.hpp"
+#include "core/error.hpp"
+#include "core/integrator.hpp"
+#include "core/scene.hpp"
+
+namespace grainlab {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point& t) {
+    const auto now = Clock::now();
+    const double s = std::chrono::duration<double>(now - t).count();
+    t = now;
+    return s;
+}
+
+double mean_radius(const DiskStore& disks) {
+    double sum = 0.0;
+    for (const DiskKin& d : disks.kin) sum += d.r;
+    return disks.size() ? sum / double(disks.size()) : 0.0;
+}
+
+}  // namespace
+
+// Disks drift apart in memory as they move; every this many rebuilds they are
+// stored again in grid-cell order so that a pair's two ends share cache lines.
+constexpr std::uint64_t kSortEvery = 20;
+
+void Scene::sort_by_cell() {
+    const std::vector<std::uint32_t> order = broad_.spatial_order(disks_, skin_);
+    std::vector<std::uint32_t> new_row(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) new_row[order[k]] = static_cast<std::uint32_t>(k);
+    disks_.permute(order);
+    for (std::size_t k = 0; k < disks_.size(); ++k) row_of_id_[disks_.id[k]] = k;
+    remap_rows(disk_pairs_, new_row);
+    remap_rows(wall_pairs_, new_row);
+}
+
+void Scene::rebuild() {
+    auto t = Clock::now();
+    if (skin_ <= 0.0) skin_ = settings_.skin > 0 ? settings_.skin : 0.2 * mean_radius(disks_);
+    if (times_.rebuilds % kSortEvery == 0) sort_by_cell();
+    broad_.build(disks_, walls_, skin_, fresh_disk_pairs_, fresh_wall_pairs_);
+    merge_state(disk_pairs_, fresh_disk_pairs_);
+    merge_state(wall_pairs_, fresh_wall_pairs_);
+    for (std::size_t k = 0; k < disks_.size(); ++k) disks_.ref[k] = {disks_.kin[k].x, disks_.kin[k].y};
+    for (Wall& w : walls_) w.a_ref = w.a, w.b_ref = w.b;
+    any_fixed_ = std::any_of(disks_.kin.begin(), disks_.kin.end(), [](const DiskKin& d) { return d.fixity != 0; });
+    dirty_ = false;
+    ++times_.rebuilds;
+    choose_step();
+    times_.broad_phase += seconds_since(t);
+}
+
+void Scene::choose_step() {
+    if (settings_.dt > 0) {
+        dt_ = settings_.dt;
+    } else {
+        const double target = settings_.dt_safety * critical_step(disks_, walls_, materials_, disk_pairs_,
+                                                                  wall_pairs_).critical_dt;
+        // Shrink at once (stability); grow only past 10% so the step does not jitter.
+        if (dt_ == 0.0 || target < dt_ || target > 1.1 * dt_) dt_ = std::isfinite(target) ? target : dt_;
+        if (dt_ == 0.0) dt_ = 1e-6;   // no disk at all: nothing limits the step
+    }
+    if (dt_prev_ == 0.0) dt_prev_ = dt_;
+}
+
+StepBound Scene::step_bound() {
+    if (dirty_) rebuild();
+    return critical_step(disks_, walls_, materials_, disk_pairs_, wall_pairs_);
+}
+
+bool Scene::needs_rebuild(double max_disk_d2) const {
+    const double half = 0.5 * skin_;
+    if (max_disk_d2 > half * half) return true;
+    double wall_d2 = 0.0;
+    for (const Wall& w : walls_) {
+        wall_d2 = std::max(wall_d2, dot(w.a - w.a_ref, w.a - w.a_ref));
+        wall_d2 = std::max(wall_d2, dot(w.b - w.b_ref, w.b - w.b_ref));
+    }
+    // A disk and a wall may close the gap from both sides.
+    return std::sqrt(max_disk_d2) + std::sqrt(wall_d2) > skin_;
+}
+
+void Scene::advance_walls(EnergyStep& e) {
+    for (Wall& w : walls_) {
+        if (!w.moving()) continue;
+        // The bodies push the wall with (force, moment); the wall does the opposite work on them.
+        e.wall_work -= (dot(w.force, w.velocity) + w.moment * w.omega) * dt_;
+        w.advance(dt_);
+    }
+}
+
+void Scene::step(std::uint64_t n) {
+    if (n == 0) return;
+    if (dirty_) rebuild();
+    const unsigned fx = effects();
+    const DiskContactFn disk_kernel = disk_contact_kernel(fx);
+    const WallContactFn wall_kernel = wall_contact_kernel(fx);
+    const IntegrateFn integrate = integrator(fx);
+    const bool track = has(fx, kTrackEnergy);
+    for (std::uint64_t s = 0; s < n; ++s) {
+        auto t = Clock::now();
+        EnergyStep e;
+        for (Wall& w : walls_) w.force = {}, w.moment = 0.0;
+        const ContactArgs base{disks_.kin.data(), disks_.load.data(), materials_.pairs.data(),
+                               static_cast<unsigned>(materials_.size()), dt_, &e};
+        disk_kernel(DiskContactArgs{base, &disk_pairs_});
+        wall_kernel(WallContactArgs{base, &wall_pairs_, &walls_});
+        times_.contacts += seconds_since(t);
+
+        const double max_d2 = integrate(
+            {&disks_, settings_.gravity, settings_.local_damping, 0.5 * (dt_prev_ + dt_), dt_, &e});
+        times_.integrate += seconds_since(t);
+        advance_walls(e);
+        times_.walls += seconds_since(t);
+
+        if (track) {
+            energy_.kinetic = e.kinetic;
+            energy_.elastic = e.elastic;
+            energy_.gravity_potential = e.gravity_potential;
+            if (!energy_started_) {
+                // The first tracked step only sets the reference.
+                energy_ = EnergyLedger{e.kinetic, e.elastic, e.gravity_potential};
+                energy_.initial_stored = energy_.stored();
+                energy_started_ = true;
+            } else {
+                energy_.friction += e.friction;
+                energy_.local_damping += e.local_damping;
+                energy_.viscous_damping += e.viscous_damping;
+                energy_.wall_work += e.wall_work;
+                energy_.boundary_work += e.boundary_work;
+            }
+        }
+        ++step_count_;
+        time_ += dt_;
+        dt_prev_ = dt_;
+        if (needs_rebuild(max_d2)) rebuild();
+    }
+}
+
+}  // namespace grainlab

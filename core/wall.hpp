@@ -1,0 +1,42 @@
+// Walls are line segments moved kinematically by the core: a translational
+// velocity and an angular velocity about a pivot that travels with them.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/vec2.hpp"
+
+namespace grainlab {
+
+struct Wall {
+    Vec2 a, b;                 // end points [m]
+    Vec2 velocity;             // [m/s]
+    double omega = 0.0;        // [rad/s], about `pivot`
+    Vec2 pivot;                // moves with `velocity`
+    std::uint32_t mat = 0;
+    std::uint32_t id = 0;
+    // Load from the bodies during the last step: force, and moment about the pivot.
+    Vec2 force;
+    double moment = 0.0;
+    // End points at the last pair-list build, to know when to rebuild.
+    Vec2 a_ref, b_ref;
+
+    bool moving() const { return velocity.x != 0.0 || velocity.y != 0.0 || omega != 0.0; }
+    // Velocity of the wall's material point at p.
+    Vec2 velocity_at(Vec2 p) const { return velocity + omega * perp(p - pivot); }
+    // Advance by dt: translate, then turn about the (moved) pivot.
+    void advance(double dt);
+    double length() const { return norm(b - a); }
+};
+
+// Closest point of segment [a, b] to p.
+inline Vec2 closest_on_segment(Vec2 a, Vec2 b, Vec2 p) {
+    const Vec2 ab = b - a;
+    const double len2 = dot(ab, ab);
+    double s = len2 > 0.0 ? dot(p - a, ab) / len2 : 0.0;
+    s = s < 0.0 ? 0.0 : (s > 1.0 ? 1.0 : s);
+    return a + s * ab;
+}
+
+}  // namespace grainlab
