@@ -1,0 +1,314 @@
+#include "io/hdf5_history.hpp"
+
+#include <exception>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <variant>
+
+#include <hdf5.h>
+
+namespace grainlab::io {
+namespace {
+
+// Chunk length of every column. Rows arrive in blocks of kBufferRows, so a
+// chunk is rewritten up to 16 times before it is full; 8 KiB chunks keep the
+// chunk index small for long runs without making short files large.
+constexpr hsize_t kChunkRows = 1024;
+
+using Value = std::variant<double, std::string>;
+using Attributes = std::vector<std::pair<std::string, Value>>;
+
+// Owns one HDF5 identifier and closes it with the matching H5?close.
+class Id {
+public:
+    using Closer = herr_t (*)(hid_t);
+    Id() = default;
+    Id(hid_t id, Closer closer) : id_(id), closer_(closer) {}
+    Id(Id&& other) noexcept : id_(other.id_), closer_(other.closer_) {
+        other.id_ = H5I_INVALID_HID;
+    }
+    Id& operator=(Id&& other) noexcept {
+        if (this != &other) {
+            reset();
+            id_ = other.id_;
+            closer_ = other.closer_;
+            other.id_ = H5I_INVALID_HID;
+        }
+        return *this;
+    }
+    Id(const Id&) = delete;
+    Id& operator=(const Id&) = delete;
+    ~Id() { reset(); }
+
+    hid_t get() const { return id_; }
+    // Closing a file flushes it, so its status matters to close().
+    herr_t reset() {
+        herr_t status = 0;
+        if (id_ >= 0) status = closer_(id_);
+        id_ = H5I_INVALID_HID;
+        return status;
+    }
+
+private:
+    hid_t id_ = H5I_INVALID_HID;
+    Closer closer_ = nullptr;
+};
+
+// HDF5 prints its error stack to stderr by default; we turn the stack into
+// the exception text instead. Restores the previous handler on exit so that
+// other HDF5 users in the process keep their setting.
+class QuietErrors {
+public:
+    QuietErrors() {
+        H5Eget_auto2(H5E_DEFAULT, &handler_, &data_);
+        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    }
+    ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, handler_, data_); }
+    QuietErrors(const QuietErrors&) = delete;
+    QuietErrors& operator=(const QuietErrors&) = delete;
+
+private:
+    H5E_auto2_t handler_ = nullptr;
+    void* data_ = nullptr;
+};
+
+herr_t collect_description(unsigned, const H5E_error2_t* error, void* client) {
+    auto& descriptions = *static_cast<std::vector<std::string>*>(client);
+    if (error->desc && *error->desc) descriptions.push_back(error->desc);
+    return 0;
+}
+
+// The outermost description of the current error stack (what the API call
+// failed to do) and the innermost (why: often the OS reason), then clears
+// the stack. The levels between repeat the same story.
+std::string error_stack() {
+    std::vector<std::string> descriptions;
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_description, &descriptions);
+    H5Eclear2(H5E_DEFAULT);
+    if (descriptions.empty()) return "unknown HDF5 error";
+    std::string text = descriptions.front();
+    if (descriptions.size() > 1) text += ": " + descriptions.back();
+    for (char& c : text)
+        if (c == '\n') c = ' ';
+    return text;
+}
+
+std::runtime_error hdf5_error(const std::string& path, const std::string& action) {
+    return std::runtime_error("HDF5 file '" + path + "': cannot " + action + ": " + error_stack());
+}
+
+// HDF5 calls return a negative value on failure.
+template <typename Result>
+Result check(Result result, const std::string& path, const std::string& action) {
+    if (result < 0) throw hdf5_error(path, action);
+    return result;
+}
+
+void validate_columns(const std::vector<std::string>& columns) {
+    if (columns.empty()) throw std::invalid_argument("Hdf5History: at least one column is needed");
+    std::set<std::string> seen;
+    for (const auto& name : columns) {
+        if (name.empty() || name == "." || name.find('/') != std::string::npos)
+            throw std::invalid_argument("Hdf5History: column name '" + name +
+                                        "' is not a valid HDF5 name (empty, '.' or has '/')");
+        if (!seen.insert(name).second)
+            throw std::invalid_argument("Hdf5History: column '" + name + "' appears twice");
+    }
+}
+
+void write_attribute(hid_t object, const std::string& name, const Value& value,
+                     const std::string& path) {
+    const std::string action = "write attribute '" + name + "'";
+    // Replace rather than update: the new value may have another type.
+    if (check(H5Aexists(object, name.c_str()), path, action) > 0)
+        check(H5Adelete(object, name.c_str()), path, action);
+    Id space(check(H5Screate(H5S_SCALAR), path, action), H5Sclose);
+    if (const double* number = std::get_if<double>(&value)) {
+        Id attribute(check(H5Acreate2(object, name.c_str(), H5T_IEEE_F64LE, space.get(),
+                                      H5P_DEFAULT, H5P_DEFAULT),
+                           path, action),
+                     H5Aclose);
+        check(H5Awrite(attribute.get(), H5T_NATIVE_DOUBLE, number), path, action);
+        return;
+    }
+    // Variable-length UTF-8, which h5py hands back as a Python str.
+    Id type(check(H5Tcopy(H5T_C_S1), path, action), H5Tclose);
+    check(H5Tset_size(type.get(), H5T_VARIABLE), path, action);
+    check(H5Tset_cset(type.get(), H5T_CSET_UTF8), path, action);
+    Id attribute(check(H5Acreate2(object, name.c_str(), type.get(), space.get(), H5P_DEFAULT,
+                                  H5P_DEFAULT),
+                       path, action),
+                 H5Aclose);
+    const char* text = std::get<std::string>(value).c_str();
+    check(H5Awrite(attribute.get(), type.get(), &text), path, action);
+}
+
+void store_attributes(const std::string& path, const Attributes& attributes) {
+    Id file(check(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), path, "open the file"),
+            H5Fclose);
+    Id root(check(H5Gopen2(file.get(), "/", H5P_DEFAULT), path, "open the root group"),
+            H5Gclose);
+    for (const auto& [name, value] : attributes) write_attribute(root.get(), name, value, path);
+    root.reset();
+    check(file.reset(), path, "close the file");
+}
+
+}  // namespace
+
+struct Hdf5History::Impl {
+    std::string path;
+    std::vector<std::string> columns;
+    Id file;
+    std::vector<Id> datasets;                  // one per column
+    std::vector<std::vector<double>> pending;  // unwritten rows, one vector per column
+    hsize_t written = 0;                       // rows on disk
+    std::map<std::string, Value> attributes;   // written by close()
+    bool open = true;
+
+    void require_open(const char* operation) const {
+        if (!open)
+            throw std::logic_error(std::string("Hdf5History::") + operation + ": '" + path +
+                                   "' is already closed");
+    }
+
+    void write_pending() {
+        const hsize_t count = pending.front().size();
+        if (count == 0) return;
+        const hsize_t total = written + count;
+        for (std::size_t c = 0; c < columns.size(); ++c) {
+            const std::string action = "append to column '" + columns[c] + "'";
+            const hid_t dataset = datasets[c].get();
+            check(H5Dset_extent(dataset, &total), path, action);
+            Id file_space(check(H5Dget_space(dataset), path, action), H5Sclose);
+            check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &written, nullptr, &count,
+                                      nullptr),
+                  path, action);
+            Id memory_space(check(H5Screate_simple(1, &count, nullptr), path, action), H5Sclose);
+            check(H5Dwrite(dataset, H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(),
+                           H5P_DEFAULT, pending[c].data()),
+                  path, action);
+        }
+        check(H5Fflush(file.get(), H5F_SCOPE_LOCAL), path, "flush the file");
+        // Only now: if a column failed above, the retry rewrites the same rows.
+        written = total;
+        for (auto& column : pending) column.clear();
+    }
+};
+
+Hdf5History::Hdf5History(std::string path, std::vector<std::string> columns)
+    : impl_(std::make_unique<Impl>()) {
+    validate_columns(columns);
+    QuietErrors quiet;
+    Impl& s = *impl_;
+    s.path = std::move(path);
+    s.columns = std::move(columns);
+    s.pending.resize(s.columns.size());
+    for (auto& column : s.pending) column.reserve(kBufferRows);
+
+    // SWMR needs the newest file format.
+    Id access(check(H5Pcreate(H5P_FILE_ACCESS), s.path, "create the file"), H5Pclose);
+    check(H5Pset_libver_bounds(access.get(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST), s.path,
+          "create the file");
+    s.file = Id(check(H5Fcreate(s.path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), s.path,
+                      "create the file"),
+                H5Fclose);
+    {
+        const std::string action = "create the history datasets";
+        Id group(check(H5Gcreate2(s.file.get(), "history", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                       s.path, action),
+                 H5Gclose);
+        const hsize_t empty = 0, unlimited = H5S_UNLIMITED;
+        Id space(check(H5Screate_simple(1, &empty, &unlimited), s.path, action), H5Sclose);
+        Id layout(check(H5Pcreate(H5P_DATASET_CREATE), s.path, action), H5Pclose);
+        check(H5Pset_chunk(layout.get(), 1, &kChunkRows), s.path, action);
+        for (const auto& name : s.columns) {
+            s.datasets.emplace_back(
+                check(H5Dcreate2(group.get(), name.c_str(), H5T_IEEE_F64LE, space.get(),
+                                 H5P_DEFAULT, layout.get(), H5P_DEFAULT),
+                      s.path, action),
+                H5Dclose);
+        }
+    }  // only datasets may stay open across H5Fstart_swmr_write
+    check(H5Fstart_swmr_write(s.file.get()), s.path, "start SWMR writing");
+}
+
+Hdf5History::~Hdf5History() {
+    try {
+        close();
+    } catch (...) {
+        // A destructor cannot report; call close() to see errors.
+    }
+}
+
+Hdf5History::Hdf5History(Hdf5History&&) noexcept = default;
+
+void Hdf5History::append(const std::vector<double>& row) {
+    if (!impl_) throw std::logic_error("Hdf5History::append: moved-from history");
+    Impl& s = *impl_;
+    s.require_open("append");
+    if (row.size() != s.columns.size())
+        throw std::invalid_argument("Hdf5History::append: row has " + std::to_string(row.size()) +
+                                    " values but '" + s.path + "' has " +
+                                    std::to_string(s.columns.size()) + " columns");
+    for (std::size_t c = 0; c < row.size(); ++c) s.pending[c].push_back(row[c]);
+    if (s.pending.front().size() >= kBufferRows) flush();
+}
+
+void Hdf5History::flush() {
+    if (!impl_) throw std::logic_error("Hdf5History::flush: moved-from history");
+    impl_->require_open("flush");
+    QuietErrors quiet;
+    impl_->write_pending();
+}
+
+void Hdf5History::set_attribute(const std::string& name, double value) {
+    if (!impl_) throw std::logic_error("Hdf5History::set_attribute: moved-from history");
+    impl_->require_open("set_attribute");
+    if (name.empty()) throw std::invalid_argument("Hdf5History::set_attribute: empty name");
+    impl_->attributes[name] = value;
+}
+
+void Hdf5History::set_attribute(const std::string& name, const std::string& text) {
+    if (!impl_) throw std::logic_error("Hdf5History::set_attribute: moved-from history");
+    impl_->require_open("set_attribute");
+    if (name.empty()) throw std::invalid_argument("Hdf5History::set_attribute: empty name");
+    impl_->attributes[name] = text;
+}
+
+void Hdf5History::close() {
+    if (!impl_ || !impl_->open) return;
+    Impl& s = *impl_;
+    s.open = false;  // whatever fails below, a second close() is a no-op
+    QuietErrors quiet;
+    // Release every handle even when writing fails, then report the first error.
+    std::exception_ptr error;
+    try {
+        s.write_pending();
+    } catch (...) {
+        error = std::current_exception();
+    }
+    s.datasets.clear();
+    if (s.file.reset() < 0 && !error)
+        error = std::make_exception_ptr(hdf5_error(s.path, "close the file"));
+    if (error) std::rethrow_exception(error);
+    if (!s.attributes.empty())
+        store_attributes(s.path, Attributes(s.attributes.begin(), s.attributes.end()));
+}
+
+std::size_t Hdf5History::rows() const {
+    if (!impl_) return 0;
+    return static_cast<std::size_t>(impl_->written) + impl_->pending.front().size();
+}
+
+void write_attributes(const std::string& path,
+                      const std::vector<std::pair<std::string, double>>& numbers,
+                      const std::vector<std::pair<std::string, std::string>>& texts) {
+    QuietErrors quiet;
+    Attributes attributes;
+    for (const auto& [name, value] : numbers) attributes.emplace_back(name, value);
+    for (const auto& [name, text] : texts) attributes.emplace_back(name, text);
+    store_attributes(path, attributes);
+}
+
+}  // namespace grainlab::io

@@ -1,0 +1,54 @@
+// A time series of VTK XML PolyData files plus the ParaView collection
+// (.pvd) that indexes them, so one "File > Open" shows the whole run.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "io/frames.hpp"
+
+namespace grainlab::io {
+
+// Frame k of a series with base name B in directory D produces
+//   D/B_particles_<k>.vtp  disks: a vertex per centre, point data
+//                          radius, velocity, angular_velocity, angle,
+//                          displacement, id, clump_id
+//   D/B_walls_<k>.vtp      a line per wall, cell data force, moment, id
+//   D/B_contacts_<k>.vtp   a line per contact, cell data normal_force,
+//                          shear_force, normal, body_a, body_b
+// with <k> zero padded to 6 digits, and rewrites D/B.pvd to list every
+// frame so far (part 0/1/2 = particles/walls/contacts, timestep = time).
+// Every file is written to "<name>.tmp" and renamed over <name>, so a run
+// killed mid-write never leaves a truncated file behind.
+class VtkSeries {
+public:
+    // Creates the directory if needed and writes an empty collection, so a
+    // directory that cannot be written fails here rather than at frame 0.
+    // Throws std::invalid_argument for an empty base name or one holding a
+    // path separator, std::runtime_error (naming the path and the OS
+    // reason) when the directory cannot be created or written.
+    VtkSeries(const std::filesystem::path& directory, std::string base_name);
+
+    // Writes the next frame. Throws std::invalid_argument if the arrays of
+    // a frame differ in length, std::runtime_error naming the file if any
+    // write fails; the frame then does not count and the next write reuses
+    // its index.
+    void write(std::int64_t step, double time, const DiskFrame& disks,
+               const WallFrame& walls, const ContactFrame& contacts);
+
+    std::size_t frames() const { return times_.size(); }
+    const std::filesystem::path& directory() const { return directory_; }
+    std::filesystem::path collection_path() const;
+
+private:
+    std::string frame_file(const char* part, std::size_t index) const;
+    void write_collection() const;
+
+    std::filesystem::path directory_;
+    std::string base_;
+    std::vector<double> times_;  // one per frame written
+};
+
+}  // namespace grainlab::io
