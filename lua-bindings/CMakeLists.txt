@@ -1,0 +1,24 @@
+# The Lua module and the `grainlab` executable. Debian's C++ build of Lua:
+# Lua errors are C++ exceptions, so our destructors run when they unwind.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4-c++)
+
+add_library(grainlab_lua STATIC
+  lua_handles.cpp
+  lua_module.cpp
+  lua_scene.cpp
+  lua_util.cpp
+  observers.cpp
+  progress.cpp
+  run_loop.cpp
+  scene_frames.cpp
+)
+target_link_libraries(grainlab_lua PUBLIC grainlab_core grainlab_io PkgConfig::LUA PRIVATE grainlab_warnings)
+target_compile_definitions(grainlab_lua PRIVATE GRAINLAB_VERSION="${PROJECT_VERSION}")
+
+add_executable(grainlab main.cpp)
+target_link_libraries(grainlab PRIVATE grainlab_lua grainlab_warnings)
+target_compile_definitions(grainlab PRIVATE GRAINLAB_VERSION="${PROJECT_VERSION}"
+                                            GRAINLAB_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+# build/grainlab, where the README says it is.
+set_target_properties(grainlab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

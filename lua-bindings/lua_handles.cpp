@@ -1,0 +1,254 @@
+// Methods of Disk and Wall handles: thin wrappers (check, call the core, push).
+#include <cmath>
+
+#include "core/error.hpp"
+#include "lua-bindings/lua_types.hpp"
+#include "lua-bindings/lua_util.hpp"
+
+namespace grainlab::lua {
+
+Session& check_session(lua_State* L, int index, const char* where) {
+    auto* box = static_cast<SceneBox*>(check_udata(L, index, kSceneType, where));
+    if (!box->session) raise(L, std::string(where) + ": the scene was closed");
+    return *box->session;
+}
+
+Handle& check_handle(lua_State* L, int index, const char* type, const char* where) {
+    return *static_cast<Handle*>(check_udata(L, index, type, where));
+}
+
+void push_handle(lua_State* L, int scene_index, const char* type, std::uint32_t id) {
+    scene_index = lua_absindex(L, scene_index);
+    auto* box = static_cast<SceneBox*>(lua_touserdata(L, scene_index));
+    auto* h = static_cast<Handle*>(lua_newuserdatauv(L, sizeof(Handle), 1));
+    *h = {box->session, id};
+    luaL_setmetatable(L, type);
+    lua_pushvalue(L, scene_index);
+    lua_setiuservalue(L, -2, 1);
+}
+
+namespace {
+
+// The disk a handle names, or a Lua error if it was removed.
+DiskKin& disk(lua_State* L, const char* where) {
+    Handle& h = check_handle(L, 1, kDiskType, where);
+    Scene& s = h.session->scene;
+    return s.disks_mutable().kin[s.disk_row(h.id)];
+}
+
+const DiskKin& disk_view(lua_State* L, const char* where, Scene** scene = nullptr, std::size_t* row = nullptr) {
+    Handle& h = check_handle(L, 1, kDiskType, where);
+    Scene& s = h.session->scene;
+    const std::size_t r = s.disk_row(h.id);
+    if (scene) *scene = &s;
+    if (row) *row = r;
+    return s.disks().kin[r];
+}
+
+int disk_id(lua_State* L) {
+    lua_pushinteger(L, check_handle(L, 1, kDiskType, "disk:id").id);
+    return 1;
+}
+
+int disk_position(lua_State* L) {
+    const DiskKin& d = disk_view(L, "disk:position");
+    lua_pushnumber(L, d.x);
+    lua_pushnumber(L, d.y);
+    return 2;
+}
+
+int disk_velocity(lua_State* L) {
+    const DiskKin& d = disk_view(L, "disk:velocity");
+    lua_pushnumber(L, d.vx);
+    lua_pushnumber(L, d.vy);
+    return 2;
+}
+
+int disk_omega(lua_State* L) {
+    lua_pushnumber(L, disk_view(L, "disk:omega").w);
+    return 1;
+}
+
+int disk_radius(lua_State* L) {
+    lua_pushnumber(L, disk_view(L, "disk:radius").r);
+    return 1;
+}
+
+int disk_mass(lua_State* L) {
+    lua_pushnumber(L, disk_view(L, "disk:mass").m);
+    return 1;
+}
+
+int disk_angle(lua_State* L) {
+    Scene* s = nullptr;
+    std::size_t row = 0;
+    disk_view(L, "disk:angle", &s, &row);
+    lua_pushnumber(L, s->disks().angle[row]);
+    return 1;
+}
+
+double finite_arg(lua_State* L, int index, const char* where, const char* what) {
+    const double v = luaL_checknumber(L, index);
+    if (!std::isfinite(v)) raise(L, std::string(where) + ": " + what + " must be finite");
+    return v;
+}
+
+int disk_set_velocity(lua_State* L) {
+    const double vx = finite_arg(L, 2, "disk:set_velocity", "vx");
+    const double vy = finite_arg(L, 3, "disk:set_velocity", "vy");
+    Handle& h = check_handle(L, 1, kDiskType, "disk:set_velocity");
+    h.session->scene.set_velocity(h.id, {vx, vy});
+    return 0;
+}
+
+int disk_set_omega(lua_State* L) {
+    const double w = finite_arg(L, 2, "disk:set_omega", "omega");
+    Handle& h = check_handle(L, 1, kDiskType, "disk:set_omega");
+    h.session->scene.set_omega(h.id, w);
+    return 0;
+}
+
+int disk_set_position(lua_State* L) {
+    const double x = finite_arg(L, 2, "disk:set_position", "x");
+    const double y = finite_arg(L, 3, "disk:set_position", "y");
+    DiskKin& d = disk(L, "disk:set_position");
+    d.x = x;
+    d.y = y;
+    return 0;
+}
+
+// disk:fix{x = true, y = false, rotation = true}: hold those degrees of freedom.
+int disk_fix(lua_State* L) {
+    Options o(L, 2, "disk:fix");
+    std::uint32_t f = 0;
+    if (o.boolean("x", false)) f |= kFixX;
+    if (o.boolean("y", false)) f |= kFixY;
+    if (o.boolean("rotation", false)) f |= kFixRotation;
+    o.done();
+    disk(L, "disk:fix").fixity = f;
+    return 0;
+}
+
+int disk_remove(lua_State* L) {
+    Handle& h = check_handle(L, 1, kDiskType, "disk:remove");
+    if (h.session->running) raise(L, "disk:remove: bodies cannot be removed while the scene runs");
+    h.session->scene.remove_disk(h.id);
+    return 0;
+}
+
+int disk_exists(lua_State* L) {
+    Handle& h = check_handle(L, 1, kDiskType, "disk:exists");
+    lua_pushboolean(L, h.session->scene.has_disk(h.id));
+    return 1;
+}
+
+int disk_tostring(lua_State* L) {
+    Handle& h = check_handle(L, 1, kDiskType, "disk");
+    lua_pushfstring(L, "grainlab.Disk(%d)", int(h.id));
+    return 1;
+}
+
+Wall& wall(lua_State* L, const char* where) {
+    Handle& h = check_handle(L, 1, kWallType, where);
+    return h.session->scene.wall(h.id);
+}
+
+int wall_id(lua_State* L) {
+    lua_pushinteger(L, check_handle(L, 1, kWallType, "wall:id").id);
+    return 1;
+}
+
+int wall_ends(lua_State* L) {
+    const Wall& w = wall(L, "wall:ends");
+    push_vec2(L, w.a);
+    push_vec2(L, w.b);
+    return 2;
+}
+
+int wall_force(lua_State* L) {
+    const Wall& w = wall(L, "wall:force");
+    lua_pushnumber(L, w.force.x);
+    lua_pushnumber(L, w.force.y);
+    return 2;
+}
+
+int wall_moment(lua_State* L) {
+    lua_pushnumber(L, wall(L, "wall:moment").moment);
+    return 1;
+}
+
+int wall_velocity(lua_State* L) {
+    const Wall& w = wall(L, "wall:velocity");
+    lua_pushnumber(L, w.velocity.x);
+    lua_pushnumber(L, w.velocity.y);
+    return 2;
+}
+
+int wall_set_velocity(lua_State* L) {
+    const double vx = finite_arg(L, 2, "wall:set_velocity", "vx");
+    const double vy = finite_arg(L, 3, "wall:set_velocity", "vy");
+    wall(L, "wall:set_velocity").velocity = {vx, vy};
+    return 0;
+}
+
+// wall:set_omega(w [, {px, py}]): angular velocity about the pivot (moved if given).
+int wall_set_omega(lua_State* L) {
+    const double w = finite_arg(L, 2, "wall:set_omega", "omega");
+    Wall& target = wall(L, "wall:set_omega");
+    if (!lua_isnoneornil(L, 3)) target.pivot = to_vec2(L, 3, "wall:set_omega: pivot");
+    target.omega = w;
+    return 0;
+}
+
+int wall_tostring(lua_State* L) {
+    Handle& h = check_handle(L, 1, kWallType, "wall");
+    lua_pushfstring(L, "grainlab.Wall(%d)", int(h.id));
+    return 1;
+}
+
+int material_id(lua_State* L) {
+    lua_pushinteger(L, check_handle(L, 1, kMaterialType, "material:id").id);
+    return 1;
+}
+
+void add_tostring(lua_State* L, const char* type, lua_CFunction f) {
+    luaL_getmetatable(L, type);
+    lua_pushcfunction(L, f);
+    lua_setfield(L, -2, "__tostring");
+    lua_pop(L, 1);
+}
+
+}  // namespace
+
+void register_handles(lua_State* L) {
+    const luaL_Reg disk_methods[] = {{"id", guarded<disk_id>},
+                                     {"position", guarded<disk_position>},
+                                     {"velocity", guarded<disk_velocity>},
+                                     {"omega", guarded<disk_omega>},
+                                     {"radius", guarded<disk_radius>},
+                                     {"mass", guarded<disk_mass>},
+                                     {"angle", guarded<disk_angle>},
+                                     {"set_velocity", guarded<disk_set_velocity>},
+                                     {"set_omega", guarded<disk_set_omega>},
+                                     {"set_position", guarded<disk_set_position>},
+                                     {"fix", guarded<disk_fix>},
+                                     {"remove", guarded<disk_remove>},
+                                     {"exists", guarded<disk_exists>},
+                                     {nullptr, nullptr}};
+    new_metatable(L, kDiskType, disk_methods);
+    add_tostring(L, kDiskType, guarded<disk_tostring>);
+    const luaL_Reg wall_methods[] = {{"id", guarded<wall_id>},
+                                     {"ends", guarded<wall_ends>},
+                                     {"force", guarded<wall_force>},
+                                     {"moment", guarded<wall_moment>},
+                                     {"velocity", guarded<wall_velocity>},
+                                     {"set_velocity", guarded<wall_set_velocity>},
+                                     {"set_omega", guarded<wall_set_omega>},
+                                     {nullptr, nullptr}};
+    new_metatable(L, kWallType, wall_methods);
+    add_tostring(L, kWallType, guarded<wall_tostring>);
+    const luaL_Reg material_methods[] = {{"id", guarded<material_id>}, {nullptr, nullptr}};
+    new_metatable(L, kMaterialType, material_methods);
+}
+
+}  // namespace grainlab::lua

@@ -1,0 +1,124 @@
+#include "lua-bindings/lua_module.hpp"
+
+#include <set>
+#include <sstream>
+
+#include "lua-bindings/lua_types.hpp"
+#include "lua-bindings/lua_util.hpp"
+
+#ifndef GRAINLAB_VERSION
+#define GRAINLAB_VERSION "unknown"
+#endif
+
+namespace grainlab::lua {
+
+namespace {
+
+// Registry keys: the addresses of these statics are unique.
+char kCliKey = 0;
+char kCliUsedKey = 0;
+
+// grainlab.params{name = default, ...}: the defaults, overridden by key=value
+// arguments. A value given on the command line takes the default's type; a
+// key the script does not declare is an error naming the declared ones.
+int params(lua_State* L) {
+    luaL_checktype(L, 1, LUA_TTABLE);
+    lua_rawgetp(L, LUA_REGISTRYINDEX, &kCliKey);   // cli table at index 2
+    lua_newtable(L);                               // result at index 3
+    std::set<std::string> declared;
+    lua_pushnil(L);
+    while (lua_next(L, 1) != 0) {
+        if (lua_type(L, -2) != LUA_TSTRING) raise(L, "grainlab.params: parameter names must be strings");
+        const std::string name = lua_tostring(L, -2);
+        declared.insert(name);
+        lua_getfield(L, 2, name.c_str());
+        if (lua_isnil(L, -1)) {
+            lua_pop(L, 1);
+        } else {
+            const std::string text = lua_tostring(L, -1);
+            lua_pop(L, 2);   // the cli value and the default
+            const int type = (lua_getfield(L, 1, name.c_str()), lua_type(L, -1));
+            lua_pop(L, 1);
+            if (type == LUA_TNUMBER) {
+                if (!lua_stringtonumber(L, text.c_str()))
+                    raise(L, "command line: parameter " + name + " must be a number, got '" + text + "'");
+            } else if (type == LUA_TBOOLEAN) {
+                if (text != "true" && text != "false")
+                    raise(L, "command line: parameter " + name + " must be true or false, got '" + text + "'");
+                lua_pushboolean(L, text == "true");
+            } else if (type == LUA_TSTRING) {
+                lua_pushstring(L, text.c_str());
+            } else {
+                raise(L, "grainlab.params: parameter " + name + " has a default of type " +
+                             lua_typename(L, type) + "; only numbers, booleans and strings can be set");
+            }
+        }
+        lua_setfield(L, 3, name.c_str());
+    }
+    lua_pushnil(L);
+    while (lua_next(L, 2) != 0) {
+        lua_pop(L, 1);
+        const std::string key = lua_tostring(L, -1);
+        if (!declared.count(key)) {
+            std::ostringstream known;
+            for (const auto& d : declared) known << (known.tellp() > 0 ? ", " : "") << d;
+            raise(L, "command line: unknown parameter '" + key + "' (this script's parameters: " + known.str() +
+                         ")");
+        }
+    }
+    lua_pushboolean(L, 1);
+    lua_rawsetp(L, LUA_REGISTRYINDEX, &kCliUsedKey);
+    lua_pushvalue(L, 3);
+    return 1;
+}
+
+int undefined_global(lua_State* L) {
+    const char* name = lua_tostring(L, 2);
+    return luaL_error(L, "undefined global '%s'", name ? name : "?");
+}
+
+}  // namespace
+
+void set_cli_params(lua_State* L, const std::map<std::string, std::string>& params) {
+    lua_newtable(L);
+    for (const auto& [k, v] : params) {
+        lua_pushstring(L, v.c_str());
+        lua_setfield(L, -2, k.c_str());
+    }
+    lua_rawsetp(L, LUA_REGISTRYINDEX, &kCliKey);
+}
+
+void check_cli_params_used(lua_State* L) {
+    lua_rawgetp(L, LUA_REGISTRYINDEX, &kCliKey);
+    lua_pushnil(L);
+    const bool any = lua_istable(L, -2) && lua_next(L, -2) != 0;
+    if (any) lua_pop(L, 2);
+    lua_pop(L, 1);
+    lua_rawgetp(L, LUA_REGISTRYINDEX, &kCliUsedKey);
+    const bool used = lua_toboolean(L, -1);
+    lua_pop(L, 1);
+    if (any && !used)
+        raise(L, "command line: key=value arguments were given, but the script declares no parameters "
+                 "(use grainlab.params{...})");
+}
+
+void make_globals_strict(lua_State* L) {
+    lua_pushglobaltable(L);
+    lua_newtable(L);
+    lua_pushcfunction(L, undefined_global);
+    lua_setfield(L, -2, "__index");
+    lua_setmetatable(L, -2);
+    lua_pop(L, 1);
+}
+
+int open_module(lua_State* L) {
+    register_handles(L);
+    register_scene(L);
+    const luaL_Reg functions[] = {{"scene", guarded<new_scene>}, {"params", guarded<params>}, {nullptr, nullptr}};
+    luaL_newlib(L, functions);
+    lua_pushstring(L, GRAINLAB_VERSION);
+    lua_setfield(L, -2, "version");
+    return 1;
+}
+
+}  // namespace grainlab::lua

@@ -1,0 +1,445 @@
+// grainlab.scene{...} and the methods of a scene: build, run, observe, read.
+#include <algorithm>
+#include <cinttypes>
+#include <cstdio>
+
+#include "core/error.hpp"
+#include "core/fill.hpp"
+#include "core/measure.hpp"
+#include "core/state_hash.hpp"
+#include "lua-bindings/lua_types.hpp"
+#include "lua-bindings/lua_util.hpp"
+#include "lua-bindings/observers.hpp"
+#include "lua-bindings/run_loop.hpp"
+
+namespace grainlab::lua {
+
+Session::~Session() {
+    for (auto& o : observers) o->close();
+    if (L)
+        for (const Callback& c : callbacks) luaL_unref(L, LUA_REGISTRYINDEX, c.ref);
+}
+
+namespace {
+
+Session& self(lua_State* L, const char* where) { return check_session(L, 1, where); }
+
+std::uint32_t material_arg(lua_State* L, Options& o, Session& s) {
+    if (o.push("material") == LUA_TNIL) {
+        lua_pop(L, 1);
+        if (s.scene.materials().size() == 0) raise(L, o.where() + ": missing option 'material' (no material yet)");
+        return 0;   // the first material is the default
+    }
+    Handle& h = check_handle(L, -1, kMaterialType, (o.where() + ": material").c_str());
+    if (h.session != &s) raise(L, o.where() + ": material belongs to another scene");
+    lua_pop(L, 1);
+    return h.id;
+}
+
+SceneSettings settings_from(lua_State* L, int index, const char* where) {
+    SceneSettings s;
+    if (lua_isnoneornil(L, index)) return s;
+    Options o(L, index, where);
+    s.gravity = o.vec2("gravity", s.gravity);
+    s.local_damping = o.number("local_damping", s.local_damping);
+    s.dt = o.number("dt", s.dt);
+    s.dt_safety = o.number("dt_safety", s.dt_safety);
+    s.skin = o.number("skin", s.skin);
+    s.track_energy = o.boolean("track_energy", s.track_energy);
+    o.done();
+    validate(s, where);
+    return s;
+}
+
+int scene_gc(lua_State* L) {
+    auto* box = static_cast<SceneBox*>(luaL_checkudata(L, 1, kSceneType));
+    delete box->session;
+    box->session = nullptr;
+    return 0;
+}
+
+int scene_material(lua_State* L) {
+    Session& s = self(L, "scene:material");
+    Options o(L, 2, "scene:material");
+    Material m;
+    m.density = o.number("density", m.density);
+    m.kn = o.number("kn", m.kn);
+    m.ks = o.number("ks", m.ks);
+    m.friction = o.number("friction", m.friction);
+    m.damping_ratio = o.number("damping_ratio", m.damping_ratio);
+    m.name = o.string("name", "");
+    o.done();
+    validate(m, "scene:material");
+    push_handle(L, 1, kMaterialType, s.scene.add_material(m));
+    return 1;
+}
+
+int scene_disk(lua_State* L) {
+    Session& s = self(L, "scene:disk");
+    Options o(L, 2, "scene:disk");
+    DiskDef d;
+    d.x = o.number("x");
+    d.y = o.number("y");
+    d.radius = o.number("radius");
+    d.vx = o.number("vx", 0.0);
+    d.vy = o.number("vy", 0.0);
+    d.omega = o.number("omega", 0.0);
+    d.material = material_arg(L, o, s);
+    if (o.push("fix") != LUA_TNIL) {
+        Options f(L, -1, "scene:disk: fix");
+        d.fixity = (f.boolean("x", false) ? kFixX : 0u) | (f.boolean("y", false) ? kFixY : 0u) |
+                   (f.boolean("rotation", false) ? kFixRotation : 0u);
+        f.done();
+    }
+    lua_pop(L, 1);
+    o.done();
+    push_handle(L, 1, kDiskType, s.scene.add_disk(d));
+    return 1;
+}
+
+int scene_wall(lua_State* L) {
+    Session& s = self(L, "scene:wall");
+    Options o(L, 2, "scene:wall");
+    WallDef w;
+    w.a = o.vec2("from");
+    w.b = o.vec2("to");
+    w.velocity = o.vec2("velocity", {});
+    w.omega = o.number("omega", 0.0);
+    if (o.has("pivot")) w.pivot = o.vec2("pivot");
+    w.material = material_arg(L, o, s);
+    o.done();
+    push_handle(L, 1, kWallType, s.scene.add_wall(w));
+    return 1;
+}
+
+// scene:box{xmin=, ymin=, xmax=, ymax=, material=} -> {left=, right=, bottom=, top=}
+int scene_box(lua_State* L) {
+    Session& s = self(L, "scene:box");
+    Options o(L, 2, "scene:box");
+    const double x0 = o.number("xmin"), y0 = o.number("ymin"), x1 = o.number("xmax"), y1 = o.number("ymax");
+    const std::uint32_t mat = material_arg(L, o, s);
+    o.done();
+    require(x1 > x0, "scene:box", "xmax", "> xmin", x1);
+    require(y1 > y0, "scene:box", "ymax", "> ymin", y1);
+    const struct {
+        const char* name;
+        Vec2 a, b;
+    } sides[] = {{"bottom", {x0, y0}, {x1, y0}},   // counter-clockwise: the left side is inside
+                 {"right", {x1, y0}, {x1, y1}},
+                 {"top", {x1, y1}, {x0, y1}},
+                 {"left", {x0, y1}, {x0, y0}}};
+    lua_createtable(L, 0, 4);
+    for (const auto& side : sides) {
+        WallDef w;
+        w.a = side.a;
+        w.b = side.b;
+        w.material = mat;
+        push_handle(L, 1, kWallType, s.scene.add_wall(w));
+        lua_setfield(L, -2, side.name);
+    }
+    return 1;
+}
+
+// scene:fill{region = {xmin, ymin, xmax, ymax}, count =, radius = {rmin, rmax}, seed =, material =}
+int scene_fill(lua_State* L) {
+    Session& s = self(L, "scene:fill");
+    Options o(L, 2, "scene:fill");
+    FillDef f;
+    o.push("region");
+    if (!lua_istable(L, -1) || luaL_len(L, -1) != 4) raise(L, "scene:fill: region must be {xmin, ymin, xmax, ymax}");
+    double r[4];
+    for (int k = 0; k < 4; ++k) {
+        lua_rawgeti(L, -1, k + 1);
+        if (!lua_isnumber(L, -1)) raise(L, "scene:fill: region must hold four numbers");
+        r[k] = lua_tonumber(L, -1);
+        lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+    f.xmin = r[0], f.ymin = r[1], f.xmax = r[2], f.ymax = r[3];
+    const std::int64_t count = o.integer("count");
+    require(count > 0, "scene:fill", "count", "> 0", count);
+    f.count = std::size_t(count);
+    o.push("radius");
+    if (lua_isnumber(L, -1)) {
+        f.rmin = f.rmax = lua_tonumber(L, -1);
+    } else {
+        const Vec2 range = to_vec2(L, -1, "scene:fill: radius");
+        f.rmin = range.x, f.rmax = range.y;
+    }
+    lua_pop(L, 1);
+    f.seed = std::uint64_t(o.integer("seed", 1));
+    f.material = material_arg(L, o, s);
+    o.done();
+    const auto ids = fill_disks(s.scene, f);
+    lua_pushinteger(L, lua_Integer(ids.size()));
+    return 1;
+}
+
+int scene_step(lua_State* L) {
+    Session& s = self(L, "scene:step");
+    const lua_Integer n = luaL_optinteger(L, 2, 1);
+    require(n >= 0, "scene:step", "n", ">= 0", n);
+    RunRequest r;
+    r.steps = std::uint64_t(n);
+    if (n > 0) run(L, s, r);
+    return 0;
+}
+
+// scene:run{steps = N, ["until"] = function, check_every = 100} -> steps taken
+int scene_run(lua_State* L) {
+    Session& s = self(L, "scene:run");
+    Options o(L, 2, "scene:run");
+    RunRequest r;
+    const std::int64_t steps = o.integer("steps", 0);
+    require(steps >= 0, "scene:run", "steps", ">= 0", steps);
+    r.steps = std::uint64_t(steps);
+    const std::int64_t every = o.integer("check_every", 100);
+    require(every > 0, "scene:run", "check_every", "> 0", every);
+    r.check_every = std::uint64_t(every);
+    if (o.push("until") != LUA_TNIL) {
+        luaL_checktype(L, -1, LUA_TFUNCTION);
+        r.until_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+    } else {
+        lua_pop(L, 1);
+    }
+    o.done();
+    if (r.steps == 0 && r.until_ref == LUA_NOREF) raise(L, "scene:run: give steps, until, or both");
+    struct Unref {
+        lua_State* L;
+        int ref;
+        ~Unref() { luaL_unref(L, LUA_REGISTRYINDEX, ref); }
+    } unref{L, r.until_ref};
+    lua_pushinteger(L, lua_Integer(run(L, s, r)));
+    return 1;
+}
+
+// scene:every(n, function): call the function every n steps during runs.
+int scene_every(lua_State* L) {
+    Session& s = self(L, "scene:every");
+    const lua_Integer n = luaL_checkinteger(L, 2);
+    require(n > 0, "scene:every", "n", "> 0", n);
+    luaL_checktype(L, 3, LUA_TFUNCTION);
+    lua_pushvalue(L, 3);
+    s.callbacks.push_back({std::uint64_t(n), s.scene.steps() + std::uint64_t(n), luaL_ref(L, LUA_REGISTRYINDEX)});
+    return 0;
+}
+
+// scene:vtk{dir = "out", name = "run", every = 1000}
+int scene_vtk(lua_State* L) {
+    Session& s = self(L, "scene:vtk");
+    Options o(L, 2, "scene:vtk");
+    const std::string dir = o.string("dir", "out");
+    const std::string name = o.string("name", "grainlab");
+    const std::int64_t every = o.integer("every", 1000);
+    o.done();
+    require(every > 0, "scene:vtk", "every", "> 0", every);
+    auto obs = std::make_unique<VtkObserver>(std::uint64_t(every), dir, name);
+    obs->next = s.scene.steps();
+    s.observers.push_back(std::move(obs));
+    return 0;
+}
+
+// scene:history{file = "out/run.h5", every = 100, columns = {name = function, ...}}
+int scene_history(lua_State* L) {
+    Session& s = self(L, "scene:history");
+    Options o(L, 2, "scene:history");
+    const std::string file = o.string("file", "history.h5");
+    const std::int64_t every = o.integer("every", 100);
+    require(every > 0, "scene:history", "every", "> 0", every);
+    std::vector<HistoryColumn> columns = builtin_columns(s.scene);
+    if (o.push("columns") != LUA_TNIL) {
+        luaL_checktype(L, -1, LUA_TTABLE);
+        // Sorted by name so the column order does not depend on table iteration.
+        std::vector<std::string> names;
+        lua_pushnil(L);
+        while (lua_next(L, -2) != 0) {
+            if (lua_type(L, -2) != LUA_TSTRING || lua_type(L, -1) != LUA_TFUNCTION)
+                raise(L, "scene:history: columns must map names to functions");
+            names.push_back(lua_tostring(L, -2));
+            lua_pop(L, 1);
+        }
+        std::sort(names.begin(), names.end());
+        for (const auto& n : names) {
+            for (const auto& c : columns)
+                if (c.name == n) raise(L, "scene:history: column '" + n + "' is built in");
+            lua_getfield(L, -1, n.c_str());
+            columns.push_back({n, nullptr, luaL_ref(L, LUA_REGISTRYINDEX)});
+        }
+    }
+    lua_pop(L, 1);
+    o.done();
+    auto obs = std::make_unique<HistoryObserver>(std::uint64_t(every), file, std::move(columns), s.scene);
+    obs->next = s.scene.steps();
+    s.observers.push_back(std::move(obs));
+    return 0;
+}
+
+int scene_body(lua_State* L) {
+    Session& s = self(L, "scene:body");
+    const lua_Integer id = luaL_checkinteger(L, 2);
+    if (id < 0 || !s.scene.has_disk(std::uint32_t(id))) {
+        (void)s.scene.disk_row(std::uint32_t(id < 0 ? ~0u : id));   // raises with the reason
+    }
+    push_handle(L, 1, kDiskType, std::uint32_t(id));
+    return 1;
+}
+
+int scene_bodies(lua_State* L) {
+    Session& s = self(L, "scene:bodies");
+    const auto& ids = s.scene.disks().id;
+    std::vector<std::uint32_t> sorted(ids.begin(), ids.end());
+    std::sort(sorted.begin(), sorted.end());
+    lua_createtable(L, int(sorted.size()), 0);
+    for (std::size_t k = 0; k < sorted.size(); ++k) {
+        push_handle(L, 1, kDiskType, sorted[k]);
+        lua_rawseti(L, -2, lua_Integer(k + 1));
+    }
+    return 1;
+}
+
+int scene_count(lua_State* L) {
+    lua_pushinteger(L, lua_Integer(self(L, "scene:count").scene.disks().size()));
+    return 1;
+}
+
+int scene_time(lua_State* L) {
+    lua_pushnumber(L, self(L, "scene:time").scene.time());
+    return 1;
+}
+
+int scene_steps(lua_State* L) {
+    lua_pushinteger(L, lua_Integer(self(L, "scene:steps").scene.steps()));
+    return 1;
+}
+
+int scene_dt(lua_State* L) {
+    Session& s = self(L, "scene:dt");
+    s.scene.step_bound();   // makes sure the step has been chosen
+    lua_pushnumber(L, s.scene.dt());
+    return 1;
+}
+
+int scene_critical_dt(lua_State* L) {
+    lua_pushnumber(L, self(L, "scene:critical_dt").scene.step_bound().critical_dt);
+    return 1;
+}
+
+int scene_kinetic_energy(lua_State* L) {
+    lua_pushnumber(L, kinetic_energy(self(L, "scene:kinetic_energy").scene));
+    return 1;
+}
+
+int scene_energy(lua_State* L) {
+    Session& s = self(L, "scene:energy");
+    if (!s.scene.settings().track_energy)
+        raise(L, "scene:energy: energy tracking is off; create the scene with track_energy = true");
+    const EnergyLedger& e = s.scene.energy();
+    lua_createtable(L, 0, 12);
+    const std::pair<const char*, double> fields[] = {
+        {"kinetic", e.kinetic},         {"elastic", e.elastic},         {"gravity_potential", e.gravity_potential},
+        {"friction", e.friction},       {"local_damping", e.local_damping},
+        {"viscous_damping", e.viscous_damping},
+        {"wall_work", e.wall_work},     {"boundary_work", e.boundary_work}, {"stored", e.stored()},
+        {"dissipated", e.dissipated()}, {"supplied", e.supplied()},     {"imbalance", e.imbalance()}};
+    for (const auto& [k, v] : fields) {
+        lua_pushnumber(L, v);
+        lua_setfield(L, -2, k);
+    }
+    return 1;
+}
+
+int scene_contact_count(lua_State* L) {
+    lua_pushinteger(L, lua_Integer(self(L, "scene:contact_count").scene.contact_count()));
+    return 1;
+}
+
+int scene_coordination(lua_State* L) {
+    lua_pushnumber(L, coordination_number(self(L, "scene:coordination").scene));
+    return 1;
+}
+
+int scene_state_hash(lua_State* L) {
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016" PRIx64, state_hash(self(L, "scene:state_hash").scene));
+    lua_pushstring(L, buf);
+    return 1;
+}
+
+// scene:set{gravity = {gx, gy}, local_damping = a, track_energy = b}
+int scene_set(lua_State* L) {
+    Session& s = self(L, "scene:set");
+    Options o(L, 2, "scene:set");
+    if (o.has("gravity")) s.scene.set_gravity(o.vec2("gravity"));
+    if (o.has("local_damping")) s.scene.set_local_damping(o.number("local_damping"));
+    if (o.has("track_energy")) s.scene.set_track_energy(o.boolean("track_energy", false));
+    o.done();
+    return 0;
+}
+
+int scene_profile(lua_State* L) {
+    const StageTimes& t = self(L, "scene:profile").scene.stage_times();
+    lua_createtable(L, 0, 5);
+    const std::pair<const char*, double> fields[] = {{"broad_phase", t.broad_phase},
+                                                     {"contacts", t.contacts},
+                                                     {"integrate", t.integrate},
+                                                     {"walls", t.walls},
+                                                     {"rebuilds", double(t.rebuilds)}};
+    for (const auto& [k, v] : fields) {
+        lua_pushnumber(L, v);
+        lua_setfield(L, -2, k);
+    }
+    return 1;
+}
+
+// scene:close(): flush and close every observer now (also done by the GC).
+int scene_close(lua_State* L) {
+    Session& s = self(L, "scene:close");
+    observe_now(L, s, true);
+    for (auto& o : s.observers) o->close();
+    s.observers.clear();
+    return 0;
+}
+
+}  // namespace
+
+int new_scene(lua_State* L) {
+    const SceneSettings settings = settings_from(L, 1, "grainlab.scene");
+    auto* box = static_cast<SceneBox*>(lua_newuserdatauv(L, sizeof(SceneBox), 0));
+    box->session = nullptr;
+    luaL_setmetatable(L, kSceneType);
+    box->session = new Session(settings);
+    box->session->L = L;
+    return 1;
+}
+
+void register_scene(lua_State* L) {
+    const luaL_Reg methods[] = {{"material", guarded<scene_material>},
+                                {"disk", guarded<scene_disk>},
+                                {"wall", guarded<scene_wall>},
+                                {"box", guarded<scene_box>},
+                                {"fill", guarded<scene_fill>},
+                                {"step", guarded<scene_step>},
+                                {"run", guarded<scene_run>},
+                                {"every", guarded<scene_every>},
+                                {"vtk", guarded<scene_vtk>},
+                                {"history", guarded<scene_history>},
+                                {"body", guarded<scene_body>},
+                                {"bodies", guarded<scene_bodies>},
+                                {"count", guarded<scene_count>},
+                                {"time", guarded<scene_time>},
+                                {"steps", guarded<scene_steps>},
+                                {"dt", guarded<scene_dt>},
+                                {"critical_dt", guarded<scene_critical_dt>},
+                                {"kinetic_energy", guarded<scene_kinetic_energy>},
+                                {"energy", guarded<scene_energy>},
+                                {"contact_count", guarded<scene_contact_count>},
+                                {"coordination", guarded<scene_coordination>},
+                                {"state_hash", guarded<scene_state_hash>},
+                                {"set", guarded<scene_set>},
+                                {"profile", guarded<scene_profile>},
+                                {"close", guarded<scene_close>},
+                                {nullptr, nullptr}};
+    new_metatable(L, kSceneType, methods, scene_gc);
+}
+
+}  // namespace grainlab::lua

@@ -1,0 +1,38 @@
+// The userdata types the module hands to scripts. A Scene userdata owns a
+// Session; Disk, Wall and Material handles hold an id and keep their scene
+// alive through a user value, so no handle ever points at freed memory.
+#pragma once
+
+#include <lua.hpp>
+
+#include <cstdint>
+
+#include "lua-bindings/session.hpp"
+
+namespace grainlab::lua {
+
+inline constexpr const char* kSceneType = "grainlab.Scene";
+inline constexpr const char* kDiskType = "grainlab.Disk";
+inline constexpr const char* kWallType = "grainlab.Wall";
+inline constexpr const char* kMaterialType = "grainlab.Material";
+
+struct SceneBox {
+    Session* session;
+};
+
+struct Handle {
+    Session* session;
+    std::uint32_t id;
+};
+
+Session& check_session(lua_State* L, int index, const char* where);
+Handle& check_handle(lua_State* L, int index, const char* type, const char* where);
+
+// Push a handle of `type` for `id`, tied to the scene userdata at `scene_index`.
+void push_handle(lua_State* L, int scene_index, const char* type, std::uint32_t id);
+
+void register_scene(lua_State* L);     // metatable of grainlab.Scene, and grainlab.scene
+void register_handles(lua_State* L);   // metatables of Disk, Wall, Material
+int new_scene(lua_State* L);
+
+}  // namespace grainlab::lua

@@ -1,0 +1,83 @@
+// The one error policy of the bindings, and the helpers every wrapper uses.
+//
+// We link Debian's C++ build of Lua (lua5.4-c++): a Lua error is a C++
+// exception, so destructors of our frames run when luaL_error unwinds them.
+// Our own exceptions (grainlab::InputError, RunError, std::exception) must
+// not cross Lua's frames, which treat a foreign exception as an unnamed
+// error: guarded<F> catches them and re-raises them as Lua errors carrying
+// their message, with the caller's file:line in front.
+#pragma once
+
+#include <lua.hpp>
+
+#include <cstdint>
+#include <initializer_list>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/vec2.hpp"
+
+namespace grainlab::lua {
+
+[[noreturn]] void raise(lua_State* L, const std::string& msg);
+
+template <lua_CFunction F>
+int guarded(lua_State* L) {
+    std::string error;
+    try {
+        return F(L);
+    } catch (const std::exception& e) {
+        error = e.what();
+    }
+    raise(L, error);
+}
+
+// Checks that a C function leaves the stack as it found it (plus `pushed`).
+class StackGuard {
+public:
+    explicit StackGuard(lua_State* L, int pushed = 0) : L_(L), top_(lua_gettop(L) + pushed) {}
+    bool balanced() const { return lua_gettop(L_) == top_; }
+
+private:
+    lua_State* L_;
+    int top_;
+};
+
+// Reads a table of named options. Every read marks its key; done() raises
+// on any key nobody read, so a typo is an error, not a silent default.
+class Options {
+public:
+    Options(lua_State* L, int index, std::string where);
+    bool has(const char* key);
+    double number(const char* key, double fallback);
+    double number(const char* key);   // required
+    std::int64_t integer(const char* key, std::int64_t fallback);
+    std::int64_t integer(const char* key);
+    bool boolean(const char* key, bool fallback);
+    std::string string(const char* key, const std::string& fallback);
+    Vec2 vec2(const char* key, Vec2 fallback);
+    Vec2 vec2(const char* key);
+    // Pushes the value of `key` (nil when absent) and marks it read.
+    int push(const char* key);
+    void done();
+    const std::string& where() const { return where_; }
+
+private:
+    void missing(const char* key);
+    [[noreturn]] void wrong_type(const char* key, const char* expected);
+    lua_State* L_;
+    int index_;
+    std::string where_;
+    std::set<std::string> read_;
+};
+
+// {x, y} or {x = .., y = ..} at `index` as a Vec2; `what` names it in errors.
+Vec2 to_vec2(lua_State* L, int index, const std::string& what);
+void push_vec2(lua_State* L, Vec2 v);
+
+// A userdata type with a metatable registered under `name`.
+void* check_udata(lua_State* L, int index, const char* name, const char* what);
+void new_metatable(lua_State* L, const char* name, const luaL_Reg* methods, lua_CFunction gc = nullptr);
+
+}  // namespace grainlab::lua

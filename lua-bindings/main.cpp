@@ -1,0 +1,116 @@
+// grainlab script.lua [key=value ...]: run an experiment written in Lua.
+#include <lua.hpp>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "lua-bindings/lua_module.hpp"
+#include "lua-bindings/run_loop.hpp"
+
+#ifndef GRAINLAB_SCRIPTS_DIR
+#define GRAINLAB_SCRIPTS_DIR "scripts"
+#endif
+
+namespace {
+
+const char* const kUsage =
+    "usage: grainlab script.lua [key=value ...]\n"
+    "  Runs an experiment script. key=value arguments override the parameters the\n"
+    "  script declares with grainlab.params{...}.\n"
+    "  --help      this text\n"
+    "  --version   the version\n";
+
+// Message handler for lua_pcall: the error with a traceback.
+int traceback(lua_State* L) {
+    const char* msg = lua_tostring(L, 1);
+    if (!msg) msg = lua_pushfstring(L, "(error object is a %s value)", luaL_typename(L, 1));
+    luaL_traceback(L, L, msg, 1);
+    return 1;
+}
+
+int open_grainlab(lua_State* L) { return grainlab::lua::open_module(L); }
+
+void add_to_path(lua_State* L, const std::string& dirs) {
+    lua_getglobal(L, "package");
+    lua_getfield(L, -1, "path");
+    const std::string path = dirs + lua_tostring(L, -1);
+    lua_pop(L, 1);
+    lua_pushstring(L, path.c_str());
+    lua_setfield(L, -2, "path");
+    lua_pop(L, 1);
+}
+
+// Loads and runs the script, then checks the command line was used.
+int run_script(lua_State* L) {
+    const char* script = lua_tostring(L, 1);
+    if (luaL_loadfile(L, script) != LUA_OK) return lua_error(L);
+    lua_call(L, 0, 0);
+    grainlab::lua::check_cli_params_used(L);
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::string script;
+    std::map<std::string, std::string> params;
+    for (int k = 1; k < argc; ++k) {
+        const std::string a = argv[k];
+        if (a == "--help" || a == "-h") {
+            std::fputs(kUsage, stdout);
+            return 0;
+        }
+        if (a == "--version") {
+            std::printf("grainlab %s\n", GRAINLAB_VERSION);
+            return 0;
+        }
+        const auto eq = a.find('=');
+        if (script.empty() && eq == std::string::npos) {
+            script = a;
+        } else if (eq != std::string::npos && eq > 0 && !script.empty()) {
+            params[a.substr(0, eq)] = a.substr(eq + 1);
+        } else {
+            std::fprintf(stderr, "grainlab: unexpected argument '%s'\n%s", a.c_str(), kUsage);
+            return 2;
+        }
+    }
+    if (script.empty()) {
+        std::fputs(kUsage, stderr);
+        return 2;
+    }
+
+    lua_State* L = luaL_newstate();
+    if (!L) {
+        std::fputs("grainlab: cannot create a Lua state (out of memory)\n", stderr);
+        return 1;
+    }
+    luaL_openlibs(L);
+    luaL_requiref(L, "grainlab", open_grainlab, 1);
+    lua_pop(L, 1);
+    const std::string script_dir = std::filesystem::path(script).parent_path().string();
+    add_to_path(L, (script_dir.empty() ? std::string(".") : script_dir) + "/?.lua;" + GRAINLAB_SCRIPTS_DIR +
+                       "/?.lua;");
+    lua_createtable(L, argc, 0);
+    lua_pushstring(L, script.c_str());
+    lua_rawseti(L, -2, 0);
+    lua_setglobal(L, "arg");
+    grainlab::lua::set_cli_params(L, params);
+    grainlab::lua::make_globals_strict(L);
+    grainlab::lua::install_signal_handlers();
+
+    lua_pushcfunction(L, traceback);
+    lua_pushcfunction(L, run_script);
+    lua_pushstring(L, script.c_str());
+    const int status = lua_pcall(L, 1, 0, -3);
+    int code = 0;
+    if (status != LUA_OK) {
+        std::fprintf(stderr, "grainlab: %s\n", lua_tostring(L, -1));
+        code = grainlab::lua::interrupted() ? 128 + grainlab::lua::interrupt_signal() : 1;
+    }
+    // Closing the state runs the finalizers that flush and close every output file.
+    lua_close(L);
+    return code;
+}

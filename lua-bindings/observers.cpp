@@ -1,0 +1,94 @@
+#include "lua-bindings/observers.hpp"
+
+#include "core/error.hpp"
+#include "core/measure.hpp"
+#include "lua-bindings/lua_util.hpp"
+#include "lua-bindings/scene_frames.hpp"
+
+namespace grainlab::lua {
+
+VtkObserver::VtkObserver(std::uint64_t every, const std::string& dir, const std::string& name)
+    : Observer(every), series_(dir, name) {}
+
+void VtkObserver::observe(lua_State*, Session& s) {
+    series_.write(static_cast<std::int64_t>(s.scene.steps()), s.scene.time(), disk_frame(s.scene),
+                  wall_frame(s.scene), contact_frame(s.scene));
+}
+
+std::vector<HistoryColumn> builtin_columns(const Scene& scene) {
+    using Get = std::function<double(const RowContext&)>;
+    std::vector<HistoryColumn> c;
+    auto add = [&c](std::string name, Get get) { c.push_back({std::move(name), std::move(get)}); };
+    add("step", [](const RowContext& r) { return double(r.scene.steps()); });
+    add("time", [](const RowContext& r) { return r.scene.time(); });
+    add("dt", [](const RowContext& r) { return r.scene.dt(); });
+    add("kinetic", [](const RowContext& r) { return kinetic_energy(r.scene); });
+    add("contacts", [](const RowContext& r) { return double(r.disk_disk + r.disk_wall); });
+    add("coordination", [](const RowContext& r) {
+        const std::size_t n = r.scene.disks().size();
+        return n ? double(2 * r.disk_disk + r.disk_wall) / double(n) : 0.0;
+    });
+    if (scene.settings().track_energy) {
+        using Field = double EnergyLedger::*;
+        const std::pair<const char*, Field> fields[] = {{"elastic", &EnergyLedger::elastic},
+                                                        {"gravity_potential", &EnergyLedger::gravity_potential},
+                                                        {"friction", &EnergyLedger::friction},
+                                                        {"local_damping", &EnergyLedger::local_damping},
+                                                        {"viscous_damping", &EnergyLedger::viscous_damping},
+                                                        {"wall_work", &EnergyLedger::wall_work},
+                                                        {"boundary_work", &EnergyLedger::boundary_work}};
+        for (const auto& [name, field] : fields)
+            add(name, [f = field](const RowContext& r) { return r.scene.energy().*f; });
+        add("energy_imbalance", [](const RowContext& r) { return r.scene.energy().imbalance(); });
+    }
+    for (const Wall& w : scene.walls()) {
+        const std::uint32_t id = w.id;
+        const std::string base = "wall" + std::to_string(id);
+        auto wall = [id](const RowContext& r) -> const Wall& { return r.scene.walls()[r.scene.wall_index(id)]; };
+        add(base + "_fx", [wall](const RowContext& r) { return wall(r).force.x; });
+        add(base + "_fy", [wall](const RowContext& r) { return wall(r).force.y; });
+        add(base + "_moment", [wall](const RowContext& r) { return wall(r).moment; });
+    }
+    return c;
+}
+
+std::vector<std::string> HistoryObserver::names(const std::vector<HistoryColumn>& columns) {
+    std::vector<std::string> out;
+    for (const auto& c : columns) out.push_back(c.name);
+    return out;
+}
+
+HistoryObserver::HistoryObserver(std::uint64_t every, const std::string& path, std::vector<HistoryColumn> columns,
+                                 const Scene&)
+    : Observer(every), columns_(std::move(columns)), file_(path, names(columns_)) {}
+
+HistoryObserver::~HistoryObserver() {
+    if (L_)
+        for (const auto& c : columns_)
+            if (c.lua_ref != LUA_NOREF) luaL_unref(L_, LUA_REGISTRYINDEX, c.lua_ref);
+}
+
+void HistoryObserver::close() { file_.close(); }
+
+void HistoryObserver::observe(lua_State* L, Session& s) {
+    L_ = L;
+    const ContactCounts counts = contact_counts(s.scene);
+    const RowContext context{s.scene, counts.disk_disk, counts.disk_wall};
+    row_.clear();
+    for (const HistoryColumn& c : columns_) {
+        if (c.lua_ref == LUA_NOREF) {
+            row_.push_back(c.get(context));
+            continue;
+        }
+        lua_rawgeti(L, LUA_REGISTRYINDEX, c.lua_ref);
+        lua_call(L, 0, 1);
+        if (!lua_isnumber(L, -1))
+            raise(L, "history column '" + c.name + "': the function must return a number, got " +
+                         luaL_typename(L, -1));
+        row_.push_back(lua_tonumber(L, -1));
+        lua_pop(L, 1);
+    }
+    file_.append(row_);
+}
+
+}  // namespace grainlab::lua

@@ -1,0 +1,59 @@
+// Observers the Lua layer can attach to a scene: VTK frames and an HDF5 history.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "io/hdf5_history.hpp"
+#include "io/vtk_series.hpp"
+#include "lua-bindings/session.hpp"
+
+namespace grainlab::lua {
+
+class VtkObserver : public Observer {
+public:
+    VtkObserver(std::uint64_t every, const std::string& dir, const std::string& name);
+    void observe(lua_State* L, Session& s) override;
+
+private:
+    io::VtkSeries series_;
+};
+
+// What a built-in column reads; contact counts are computed once per row.
+struct RowContext {
+    const Scene& scene;
+    std::size_t disk_disk, disk_wall;
+};
+
+// A column is either built in (a getter on the scene) or a Lua function
+// returning a number, called when a row is recorded.
+struct HistoryColumn {
+    std::string name;
+    std::function<double(const RowContext&)> get;
+    int lua_ref = LUA_NOREF;
+};
+
+class HistoryObserver : public Observer {
+public:
+    HistoryObserver(std::uint64_t every, const std::string& path, std::vector<HistoryColumn> columns,
+                    const Scene& scene);
+    ~HistoryObserver() override;
+    void observe(lua_State* L, Session& s) override;
+    void close() override;
+    io::Hdf5History& file() { return file_; }
+
+private:
+    static std::vector<std::string> names(const std::vector<HistoryColumn>& columns);
+    std::vector<HistoryColumn> columns_;
+    std::vector<double> row_;
+    io::Hdf5History file_;
+    lua_State* L_ = nullptr;
+};
+
+// The built-in columns for this scene, in order: step, time, dt, energies,
+// contacts, then force and moment of every wall.
+std::vector<HistoryColumn> builtin_columns(const Scene& scene);
+
+}  // namespace grainlab::lua

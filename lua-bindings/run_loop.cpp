@@ -1,0 +1,106 @@
+#include "lua-bindings/run_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+
+#include "core/error.hpp"
+#include "lua-bindings/lua_util.hpp"
+#include "lua-bindings/progress.hpp"
+
+namespace grainlab::lua {
+
+namespace {
+
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void on_signal(int sig) {
+    g_signal = sig;
+    // A second Ctrl-C ends the program at once.
+    std::signal(sig, SIG_DFL);
+}
+
+// Keeps batches short enough (~0.2 s) that progress and interrupts are timely.
+std::uint64_t batch_cap(double steps_per_second) {
+    return std::clamp<std::uint64_t>(std::uint64_t(0.2 * steps_per_second), 1, 1000000);
+}
+
+struct RunningFlag {
+    explicit RunningFlag(Session& s) : s_(s) { s_.running = true; }
+    ~RunningFlag() { s_.running = false; }
+    Session& s_;
+};
+
+}  // namespace
+
+void install_signal_handlers() {
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+}
+
+bool interrupted() { return g_signal != 0; }
+int interrupt_signal() { return g_signal; }
+
+void observe_now(lua_State* L, Session& s, bool force) {
+    const std::uint64_t now = s.scene.steps();
+    for (auto& o : s.observers) {
+        if ((now >= o->next || force) && o->last != now) {
+            o->observe(L, s);
+            o->last = now;
+        }
+        if (now >= o->next) o->next = now + o->every() - (now - o->next) % o->every();
+    }
+}
+
+std::uint64_t run(lua_State* L, Session& s, const RunRequest& request) {
+    if (s.running) raise(L, "scene:run: the scene is already running (called from a callback?)");
+    RunningFlag flag(s);
+    Scene& scene = s.scene;
+    const std::uint64_t first = scene.steps();
+    const std::uint64_t end = request.steps ? first + request.steps : ~std::uint64_t{0};
+    std::uint64_t next_check = request.until_ref != LUA_NOREF ? first + request.check_every : end;
+    Progress progress(first, request.steps);
+    double rate = 1000.0;
+    observe_now(L, s, false);
+    while (scene.steps() < end) {
+        std::uint64_t next = std::min(end, next_check);
+        for (const auto& o : s.observers) next = std::min(next, o->next);
+        for (const auto& c : s.callbacks) next = std::min(next, c.next);
+        const std::uint64_t batch = std::min(std::max<std::uint64_t>(next, scene.steps() + 1) - scene.steps(),
+                                             batch_cap(rate));
+        const auto t0 = std::chrono::steady_clock::now();
+        scene.step(batch);
+        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (secs > 0) rate = 0.7 * rate + 0.3 * double(batch) / secs;
+
+        const std::uint64_t now = scene.steps();
+        observe_now(L, s, false);
+        for (std::size_t k = 0; k < s.callbacks.size(); ++k) {
+            if (now < s.callbacks[k].next) continue;
+            s.callbacks[k].next = now + s.callbacks[k].every;
+            lua_rawgeti(L, LUA_REGISTRYINDEX, s.callbacks[k].ref);
+            lua_call(L, 0, 0);
+        }
+        if (request.until_ref != LUA_NOREF && now >= next_check) {
+            next_check = now + request.check_every;
+            lua_rawgeti(L, LUA_REGISTRYINDEX, request.until_ref);
+            lua_call(L, 0, 1);
+            const bool stop = lua_toboolean(L, -1);
+            lua_pop(L, 1);
+            if (stop) break;
+        }
+        if (interrupted()) {
+            observe_now(L, s, true);
+            for (auto& o : s.observers) o->close();
+            progress.finish();
+            throw RunError(message("interrupted by signal ", interrupt_signal(), " at step ", now,
+                                   "; history flushed and a last frame written"));
+        }
+        progress.update(now, scene.time());
+    }
+    progress.finish();
+    observe_now(L, s, true);
+    return scene.steps() - first;
+}
+
+}  // namespace grainlab::lua

@@ -1,0 +1,13 @@
+// Snapshots of a core Scene in the writers' plain frame types.
+#pragma once
+
+#include "core/scene.hpp"
+#include "io/frames.hpp"
+
+namespace grainlab::lua {
+
+io::DiskFrame disk_frame(const Scene& scene);
+io::WallFrame wall_frame(const Scene& scene);
+io::ContactFrame contact_frame(const Scene& scene);
+
+}  // namespace grainlab::lua

@@ -1,0 +1,50 @@
+// What a Lua scene object owns: the core Scene, the observers that record it,
+// and the Lua callbacks run between batches of steps. The core never calls
+// into Lua; the run loop (run_loop.hpp) does, between calls of Scene::step.
+#pragma once
+
+#include <lua.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/scene.hpp"
+
+namespace grainlab::lua {
+
+struct Session;
+
+// Something that looks at the scene every `every` steps (writers, recorders).
+class Observer {
+public:
+    explicit Observer(std::uint64_t every) : every_(every) {}
+    virtual ~Observer() = default;
+    virtual void observe(lua_State* L, Session& s) = 0;
+    virtual void close() {}
+    std::uint64_t every() const { return every_; }
+    std::uint64_t next = 0;                      // step of the next observation
+    std::uint64_t last = ~std::uint64_t{0};      // step of the last one
+
+private:
+    std::uint64_t every_;
+};
+
+struct Callback {
+    std::uint64_t every;
+    std::uint64_t next;
+    int ref;   // LUA_REGISTRYINDEX reference to the function
+};
+
+struct Session {
+    explicit Session(SceneSettings settings) : scene(settings) {}
+    ~Session();
+    Scene scene;
+    std::vector<Callback> callbacks;
+    std::vector<std::unique_ptr<Observer>> observers;
+    bool running = false;     // inside run() or a callback: stepping again is refused
+    lua_State* L = nullptr;
+};
+
+}  // namespace grainlab::lua
