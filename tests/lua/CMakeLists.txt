@@ -1,0 +1,21 @@
+# Lua script tests, run by the real grainlab executable.
+set(lua_dir ${CMAKE_CURRENT_SOURCE_DIR})
+set(exe $<TARGET_FILE:grainlab>)
+
+foreach(t api_errors resting_disk determinism)
+  add_test(NAME lua_${t} COMMAND grainlab ${lua_dir}/${t}.lua WORKING_DIRECTORY ${lua_dir})
+endforeach()
+add_test(NAME lua_outputs COMMAND grainlab ${lua_dir}/outputs.lua dir=${CMAKE_CURRENT_BINARY_DIR}/out-test)
+
+# Runs of grainlab whose exit status and output are checked by expect.lua.
+function(expect name script args status pattern)
+  add_test(NAME lua_${name} COMMAND grainlab ${lua_dir}/expect.lua exe=${exe} script=${lua_dir}/${script}
+           "args=${args}" status=${status} "pattern=${pattern}")
+endfunction()
+expect(error_location error_location.lua "" fail "error_location%.lua:3: disk: radius must be > 0, got %-1")
+expect(error_traceback error_location.lua "" fail "stack traceback")
+expect(params_override params.lua "count=25 want_count=25 name=b want_name=b" ok "params: ok")
+expect(params_unknown params.lua "cout=25" fail "unknown parameter 'cout'")
+expect(params_type params.lua "count=many" fail "parameter count must be a number")
+expect(params_undeclared no_params.lua "x=1" fail "declares no parameters")
+expect(missing_script no_such_file.lua "" fail "cannot open")
