@@ -1,0 +1,64 @@
+// ns per particle-step of the dense packing under slow compression.
+//   build/bench/bench_step --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <map>
+
+#include "bench/dense_packing.hpp"
+#include "core/measure.hpp"
+
+namespace {
+
+using grainlab::bench::Packing;
+using grainlab::bench::PackingSpec;
+
+// Packings are costly to make: build each once per process.
+Packing& packing(std::size_t count, double friction) {
+    static std::map<std::pair<std::size_t, double>, Packing> cache;
+    auto key = std::make_pair(count, friction);
+    auto it = cache.find(key);
+    if (it == cache.end()) {
+        PackingSpec spec;
+        spec.count = count;
+        spec.friction = friction;
+        it = cache.emplace(key, grainlab::bench::make_dense_packing(spec)).first;
+        // Slow enough to stay quasi-static, fast enough that the pair list is rebuilt now and then.
+        grainlab::bench::start_compression(it->second, 0.5);
+    }
+    return it->second;
+}
+
+void run(benchmark::State& state, double friction) {
+    const auto count = static_cast<std::size_t>(state.range(0));
+    Packing& p = packing(count, friction);
+    grainlab::Scene& s = *p.scene;
+    const std::uint64_t steps_per_iteration = 100;
+    const grainlab::StageTimes t0 = s.stage_times();
+    const auto rebuilds0 = t0.rebuilds;
+    std::uint64_t steps = 0;
+    for (auto _ : state) {
+        s.step(steps_per_iteration);
+        steps += steps_per_iteration;
+    }
+    const double particle_steps = double(steps) * double(s.disks().size());
+    state.counters["ns_per_particle_step"] =
+        benchmark::Counter(particle_steps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    state.counters["contacts_per_disk"] = double(s.contact_count()) / double(s.disks().size());
+    state.counters["pairs_per_disk"] = double(s.disk_pairs().size()) / double(s.disks().size());
+    const grainlab::StageTimes& t1 = s.stage_times();
+    const double total = (t1.broad_phase - t0.broad_phase) + (t1.contacts - t0.contacts) +
+                         (t1.integrate - t0.integrate) + (t1.walls - t0.walls);
+    state.counters["broad_phase_share"] = (t1.broad_phase - t0.broad_phase) / total;
+    state.counters["contact_share"] = (t1.contacts - t0.contacts) / total;
+    state.counters["steps_per_rebuild"] = double(steps) / double(std::max<std::uint64_t>(1, s.stage_times().rebuilds - rebuilds0));
+}
+
+void frictionless(benchmark::State& state) { run(state, 0.0); }
+void frictional(benchmark::State& state) { run(state, 0.5); }
+
+}  // namespace
+
+BENCHMARK(frictionless)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(frictional)->Arg(5792)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+BENCHMARK_MAIN();

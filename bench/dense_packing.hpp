@@ -1,0 +1,34 @@
+// The benchmark packing: N disks of radius 0.75-1.0 mm in a box of aspect 1:2
+// (5792 disks: the paper's 90 x 180 mm sample), made dense by radius
+// expansion without friction, then given the requested friction.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+
+#include "core/scene.hpp"
+
+namespace grainlab::bench {
+
+struct PackingSpec {
+    std::size_t count = 5792;
+    double friction = 0.5;
+    double local_damping = 0.7;
+    std::uint64_t seed = 1;
+};
+
+struct Packing {
+    std::unique_ptr<Scene> scene;
+    std::uint32_t top_wall = 0;
+    double width = 0, height = 0;
+};
+
+// Box size for `count` disks at the paper's density (90 x 180 mm for 5792).
+double box_width(std::size_t count);
+
+Packing make_dense_packing(const PackingSpec& spec);
+
+// Move the top wall down at `strain_rate` (1/s) of the box height.
+void start_compression(Packing& p, double strain_rate);
+
+}  // namespace grainlab::bench
