@@ -1,0 +1,23 @@
+# Physics tests of the engine: every test compares a measured number with
+# theory or with an independent computation written in the test.
+if(NOT TARGET GTest::gtest_main)
+  find_package(GTest REQUIRED)
+endif()
+include(GoogleTest)
+
+add_executable(test_core
+  scenes.cpp
+  test_broad_phase.cpp
+  test_collision.cpp
+  test_determinism.cpp
+  test_energy.cpp
+  test_fill.cpp
+  test_invariance.cpp
+  test_momentum.cpp
+  test_time_step.cpp
+  test_validation.cpp
+  test_wall_contact.cpp
+)
+target_link_libraries(test_core PRIVATE grainlab_core GTest::gtest_main grainlab_warnings)
+# The slowest tests take seconds, several times that under the sanitizers.
+gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

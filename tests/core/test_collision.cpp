@@ -1,0 +1,121 @@
+// Binary head-on collision of two free disks against the linear
+// spring(-dashpot) solution: x'' + 2 z w x' + w^2 x = 0 with w^2 = k / m_eff,
+// k the series stiffness and m_eff = m1 m2 / (m1 + m2). With the full linear
+// dashpot (it may pull) the overlap returns to zero at t = pi / (w sqrt(1 - z^2))
+// and the normal restitution is exp(-pi z / sqrt(1 - z^2)).
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "scenes.hpp"
+
+namespace grainlab::testing {
+namespace {
+
+struct CollisionResult {
+    double duration = 0.0;      // overlap > 0, entry and exit interpolated [s]
+    double restitution = 0.0;   // -(relative normal velocity after) / (before)
+    double theory_duration = 0.0;
+    double theory_restitution = 0.0;
+    double imbalance = 0.0;      // energy ledger after the collision
+    double viscous = 0.0;
+    double kinetic_before = 0.0;
+};
+
+CollisionResult collide(double z) {
+    Material m1, m2;
+    m1.density = 2650.0, m1.kn = 5e8, m1.friction = 0.0, m1.damping_ratio = z;
+    m2.density = 1500.0, m2.kn = 2e8, m2.friction = 0.0, m2.damping_ratio = z;
+    const double r1 = 1.0e-3, r2 = 1.5e-3, v0 = 1.0, gap = 1e-5;
+    const double mass1 = disk_mass(m1.density, r1), mass2 = disk_mass(m2.density, r2);
+    const double m_eff = mass1 * mass2 / (mass1 + mass2), k = series_k(m1.kn, m2.kn);
+    const double w = std::sqrt(k / m_eff);
+
+    CollisionResult out;
+    out.theory_duration = kPi / (w * std::sqrt(1.0 - z * z));
+    out.theory_restitution = std::exp(-kPi * z / std::sqrt(1.0 - z * z));
+
+    // An oblique line of centres, so that both coordinates take part.
+    const Vec2 n{std::cos(0.4), std::sin(0.4)};
+    SceneSettings set;
+    set.dt = kPi * std::sqrt(m_eff / k) / 500.0;   // 500 steps per undamped contact
+    set.track_energy = true;
+    Scene s(set);
+    s.add_material(m1);
+    s.add_material(m2);
+    DiskDef a, b;
+    a.x = 0.1, a.y = -0.2, a.radius = r1, a.material = 0;
+    a.vx = 0.5 * v0 * n.x, a.vy = 0.5 * v0 * n.y;
+    const Vec2 pb = Vec2{a.x, a.y} + (r1 + r2 + gap) * n;
+    b.x = pb.x, b.y = pb.y, b.radius = r2, b.material = 1;
+    b.vx = -0.5 * v0 * n.x, b.vy = -0.5 * v0 * n.y;
+    const std::uint32_t ia = s.add_disk(a), ib = s.add_disk(b);
+
+    auto overlap = [&] {
+        const DiskKin& p = body(s, ia);
+        const DiskKin& q = body(s, ib);
+        return r1 + r2 - std::hypot(q.x - p.x, q.y - p.y);
+    };
+    // Positions move linearly between samples while no force acts, so a
+    // linear interpolation of the overlap finds the crossing times.
+    double prev = overlap(), t_prev = s.time(), t_in = -1.0, t_out = -1.0;
+    for (int n_step = 0; n_step < 100000 && t_out < 0; ++n_step) {
+        s.step();
+        const double cur = overlap(), t = s.time();
+        if (prev <= 0 && cur > 0) t_in = t_prev + (t - t_prev) * (-prev) / (cur - prev);
+        if (prev > 0 && cur <= 0 && t_in >= 0) t_out = t_prev + (t - t_prev) * prev / (prev - cur);
+        prev = cur, t_prev = t;
+    }
+    EXPECT_GE(t_in, 0.0);
+    EXPECT_GE(t_out, 0.0);
+    s.step(10);   // well separated: velocities are final
+    const DiskKin& p = body(s, ia);
+    const DiskKin& q = body(s, ib);
+    out.duration = t_out - t_in;
+    out.restitution = -((p.vx - q.vx) * n.x + (p.vy - q.vy) * n.y) / v0;
+    out.imbalance = s.energy().imbalance();
+    out.viscous = s.energy().viscous_damping;
+    out.kinetic_before = 0.5 * m_eff * v0 * v0;   // of the relative motion, all a contact can take
+    return out;
+}
+
+TEST(Collision, UndampedDurationAndRestitution) {
+    const CollisionResult r = collide(0.0);
+    report("undamped duration / theory", r.duration / r.theory_duration, 1.0, 1e-2);
+    report("undamped restitution", r.restitution, 1.0, 1e-3);
+    // Leapfrog frequency error at w dt = pi/500 is (w dt)^2/24 ~ 2e-6; 1% is the spec.
+    EXPECT_NEAR(r.duration / r.theory_duration, 1.0, 1e-2);
+    // Linear spring + leapfrog conserves the discrete energy; only the two kinks
+    // at entry and exit cost O((w dt)^2). 0.1% is the spec.
+    EXPECT_NEAR(r.restitution, 1.0, 1e-3);
+}
+
+class DampedCollision : public ::testing::TestWithParam<double> {};
+
+TEST_P(DampedCollision, RestitutionAndDuration) {
+    const double z = GetParam();
+    const CollisionResult r = collide(z);
+    std::printf("z = %g\n", z);
+    report("damped restitution / theory", r.restitution / r.theory_restitution, 1.0, 1e-2);
+    report("damped duration / theory", r.duration / r.theory_duration, 1.0, 1e-2);
+    // The dashpot reads the half-step velocity: a lag of dt/2, O(z w dt) ~ 2e-3
+    // relative at w dt = pi/500; the spec asks 1%.
+    EXPECT_NEAR(r.restitution / r.theory_restitution, 1.0, 1e-2)
+        << "z = " << z << " restitution " << r.restitution << " theory " << r.theory_restitution;
+    EXPECT_NEAR(r.duration / r.theory_duration, 1.0, 1e-2)
+        << "z = " << z << " duration " << r.duration << " theory " << r.theory_duration;
+    // The dashpot's loss is (1 - e^2) of the collision energy, and the ledger
+    // must book it: its only error is the scheme's O((w dt)^2) ~ 4e-5 (measured
+    // 1e-5 to 2e-5). Missing the last contact step's dashpot work cost 6e-4 to 1.5e-3.
+    const double loss = (1 - r.restitution * r.restitution) * r.kinetic_before;
+    report("dashpot loss / ((1 - e^2) KE_rel)", r.viscous / loss, 1.0, 1e-4);
+    report("|imbalance| / dashpot loss", std::fabs(r.imbalance) / r.viscous, 0.0, 1e-4);
+    EXPECT_NEAR(r.viscous / loss, 1.0, 1e-4);
+    EXPECT_LT(std::fabs(r.imbalance), 1e-4 * r.viscous);
+}
+
+INSTANTIATE_TEST_SUITE_P(Ratios, DampedCollision, ::testing::Values(0.1, 0.3));
+
+}  // namespace
+}  // namespace grainlab::testing

@@ -1,0 +1,64 @@
+// Bad input is refused with an InputError whose message names the field.
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/error.hpp"
+#include "scenes.hpp"
+
+namespace grainlab::testing {
+namespace {
+
+template <typename F>
+std::string error_of(F&& f) {
+    try {
+        f();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "(no InputError thrown)";
+}
+
+#define EXPECT_MENTIONS(message, word) EXPECT_NE((message).find(word), std::string::npos) << (message)
+
+TEST(Validation, NegativeRadiusNamesRadius) {
+    Scene s;
+    s.add_material(Material{});
+    DiskDef d;
+    d.radius = -1.0;
+    EXPECT_MENTIONS(error_of([&] { s.add_disk(d); }), "radius");
+    d.radius = 0.0;
+    EXPECT_MENTIONS(error_of([&] { s.add_disk(d); }), "radius");
+    EXPECT_EQ(s.disks().size(), 0u);   // nothing half-added
+}
+
+TEST(Validation, MaterialFieldsAreNamed) {
+    Scene s;
+    Material m;
+    m.kn = 0.0;
+    EXPECT_MENTIONS(error_of([&] { s.add_material(m); }), "kn");
+    m = Material{};
+    m.friction = -0.1;
+    EXPECT_MENTIONS(error_of([&] { s.add_material(m); }), "friction");
+    EXPECT_EQ(s.materials().size(), 0u);
+}
+
+TEST(Validation, RemovedBodyIdSaysWasRemoved) {
+    Scene s;
+    s.add_material(Material{});
+    DiskDef d;
+    d.radius = 1e-3;
+    const auto a = s.add_disk(d);
+    d.x = 1.0;
+    const auto b = s.add_disk(d);
+    s.remove_disk(a);
+    EXPECT_FALSE(s.has_disk(a));
+    EXPECT_MENTIONS(error_of([&] { s.disk_row(a); }), "was removed");
+    EXPECT_MENTIONS(error_of([&] { s.remove_disk(a); }), "was removed");
+    // The other body is still reachable, now in row 0.
+    EXPECT_EQ(s.disk_row(b), 0u);
+    EXPECT_EQ(s.disks().kin[0].x, 1.0);
+}
+
+}  // namespace
+}  // namespace grainlab::testing
