@@ -8,6 +8,7 @@ add_library(grainlab_core STATIC
   fill.cpp
   integrator.cpp
   material.cpp
+  rolling_equivalence.cpp
   measure.cpp
   scene.cpp
   state_hash.cpp

@@ -26,6 +26,18 @@ inline double dashpot_force(double kn, double z, double m_eff, double v_approach
     return f;
 }
 
+// Rolling resistance (PFC's rrlinear): the torque on the first body, updated
+// in place, M -= k_r w_rel dt, capped at mu_r R_r F_n. No dashpot.
+template <unsigned E>
+inline double rolling_torque(double& state, double kr, double w_rel, double dt, double cap, double& elastic,
+                             double& dissipated) {
+    if (kr <= 0.0) return state = 0.0;
+    const double m = shear_update(state, kr, w_rel, dt, cap, dissipated);
+    if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * m * m / kr;
+    state = m;
+    return m;
+}
+
 template <unsigned E>
 struct DiskContact {
     static void run(const DiskContactArgs& a) {
@@ -34,9 +46,10 @@ struct DiskContact {
         const DiskPair* pairs = a.pairs->pairs.data();
         double* shear = a.pairs->shear.data();
         double* dashpot = a.pairs->dashpot.data();
+        double* rolling = a.pairs->rolling.data();
         const std::size_t n = a.pairs->size();
         const double dt = a.dt;
-        double elastic = 0.0, slip = 0.0, viscous = 0.0;
+        double elastic = 0.0, slip = 0.0, viscous = 0.0, roll = 0.0;
         for (std::size_t k = 0; k < n; ++k) {
             const std::uint32_t i = pairs[k].i, j = pairs[k].j;
             const DiskKin& A = kin[i];
@@ -45,6 +58,7 @@ struct DiskContact {
             const double d2 = dx * dx + dy * dy;
             if (d2 >= reach * reach) {
                 if constexpr (has(E, kFriction)) shear[k] = 0.0;
+                if constexpr (has(E, kRolling)) rolling[k] = 0.0;
                 if constexpr (has(E, kViscous) && has(E, kTrackEnergy)) {
                     // The contact ended in the last step: its last dashpot force F(n-1) still
                     // worked over [n-1, n], trapezoid with F(n) = 0. Without this term the
@@ -81,6 +95,13 @@ struct DiskContact {
                 load[i].t += bi * s;
                 load[j].t += bj * s;
             }
+            if constexpr (has(E, kRolling)) {
+                const double rr = A.r * B.r / (A.r + B.r);
+                const double m = rolling_torque<E>(rolling[k], rolling_stiffness(c, rr), A.w - B.w, dt,
+                                                   c.rolling_friction * rr * fe, elastic, roll);
+                load[i].t += m;
+                load[j].t -= m;
+            }
             load[i].fx += fx;
             load[i].fy += fy;
             load[j].fx -= fx;
@@ -90,6 +111,7 @@ struct DiskContact {
             a.energy->elastic += elastic;
             a.energy->friction += slip;
             a.energy->viscous_damping += viscous;
+            a.energy->rolling += roll;
         }
     }
 };
@@ -103,9 +125,10 @@ struct WallContact {
         const WallPair* pairs = a.pairs->pairs.data();
         double* shear = a.pairs->shear.data();
         double* dashpot = a.pairs->dashpot.data();
+        double* rolling = a.pairs->rolling.data();
         const std::size_t n = a.pairs->size();
         const double dt = a.dt;
-        double elastic = 0.0, slip = 0.0, viscous = 0.0;
+        double elastic = 0.0, slip = 0.0, viscous = 0.0, roll = 0.0;
         for (std::size_t k = 0; k < n; ++k) {
             const DiskKin& D = kin[pairs[k].disk];
             Wall& W = walls[pairs[k].wall];
@@ -115,6 +138,7 @@ struct WallContact {
             const double d2 = dot(delta, delta);
             if (d2 >= D.r * D.r) {
                 if constexpr (has(E, kFriction)) shear[k] = 0.0;
+                if constexpr (has(E, kRolling)) rolling[k] = 0.0;
                 if constexpr (has(E, kViscous) && has(E, kTrackEnergy)) {
                     // The last dashpot force's work over the step in which the contact ended
                     // (see the disk-disk kernel).
@@ -160,6 +184,11 @@ struct WallContact {
                 fy += s * nrm.x;
                 load[pairs[k].disk].t += arm * s;
             }
+            if constexpr (has(E, kRolling)) {
+                // Against a wall R_r is the disk's radius, and the rotation is relative to the wall's.
+                load[pairs[k].disk].t += rolling_torque<E>(rolling[k], rolling_stiffness(c, D.r), D.w - W.omega, dt,
+                                                           c.rolling_friction * D.r * fe, elastic, roll);
+            }
             load[pairs[k].disk].fx += fx;
             load[pairs[k].disk].fy += fy;
             W.force.x -= fx;
@@ -170,6 +199,7 @@ struct WallContact {
             a.energy->elastic += elastic;
             a.energy->friction += slip;
             a.energy->viscous_damping += viscous;
+            a.energy->rolling += roll;
         }
     }
 };

@@ -39,11 +39,13 @@ using DiskContactFn = void (*)(const DiskContactArgs&);
 using WallContactFn = void (*)(const WallContactArgs&);
 
 // Number of effect bits the contact kernels are specialised on.
-constexpr unsigned kContactEffectBits = 3;   // kFriction, kViscous, kTrackEnergy
+constexpr unsigned kContactEffectBits = 4;   // kFriction, kViscous, kTrackEnergy, kRolling
 DiskContactFn disk_contact_kernel(unsigned effects);
 WallContactFn wall_contact_kernel(unsigned effects);
 
 // The shear update shared by both pair types: incremental spring, Coulomb cap.
+// The rolling torque follows the same elastic-perfectly-plastic law (spring
+// k_r on the relative rotation, cap mu_r R_r F_n), so it uses this too.
 // Returns the new shear force; adds the slip work to `slip_energy`.
 // Slip work: the leapfrog kinetic energy takes the shear force's work by the
 // trapezoid rule, (s_old + s_new) / 2 * vt dt, so the loss that closes the

@@ -26,9 +26,10 @@ struct PairSet {
     std::vector<Pair> pairs;
     std::vector<double> shear;     // incremental shear force, along t = perp(n)
     std::vector<double> dashpot;   // last step's dashpot force, for exact energy bookkeeping
+    std::vector<double> rolling;   // rolling resistance torque on the first body
     std::size_t size() const { return pairs.size(); }
     // The state arrays, so merge and remap treat them all alike.
-    auto state() { return std::array<std::vector<double>*, 2>{&shear, &dashpot}; }
+    auto state() { return std::array<std::vector<double>*, 3>{&shear, &dashpot, &rolling}; }
 };
 
 using DiskPairs = PairSet<DiskPair>;

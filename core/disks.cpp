@@ -11,6 +11,7 @@ void DiskStore::push(const DiskKin& k, double inertia, std::uint32_t body_id) {
     origin.push_back({k.x, k.y});
     ref.push_back({k.x, k.y});
     id.push_back(body_id);
+    if (!applied.empty()) applied.push_back({});
 }
 
 void DiskStore::erase(std::size_t row) {
@@ -23,6 +24,10 @@ void DiskStore::erase(std::size_t row) {
     origin[row] = origin[last];
     ref[row] = ref[last];
     id[row] = id[last];
+    if (!applied.empty()) {
+        applied[row] = applied[last];
+        applied.pop_back();
+    }
     kin.pop_back();
     load.pop_back();
     inv_mass.pop_back();
@@ -53,6 +58,7 @@ void DiskStore::permute(const std::vector<std::uint32_t>& order) {
     gather(origin, order);
     gather(ref, order);
     gather(id, order);
+    if (!applied.empty()) gather(applied, order);
 }
 
 }  // namespace grainlab

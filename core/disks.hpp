@@ -35,6 +35,7 @@ struct DiskStore {
     std::vector<Vec2> origin;          // centre at creation, for displacement output
     std::vector<Vec2> ref;             // centre at the last pair-list build
     std::vector<std::uint32_t> id;     // stable id of each row
+    std::vector<Load> applied;         // constant user loads; empty until one is set
 
     std::size_t size() const { return kin.size(); }
     void push(const DiskKin& k, double inertia, std::uint32_t body_id);

@@ -13,9 +13,11 @@ enum Effect : unsigned {
     kFriction = 1u << 0,       // shear spring with Coulomb slip
     kViscous = 1u << 1,        // viscous normal dashpot
     kTrackEnergy = 1u << 2,    // energy bookkeeping
-    kLocalDamping = 1u << 3,   // integrator: Cundall local damping
-    kGravity = 1u << 4,        // integrator: body force
-    kFixity = 1u << 5,         // integrator: some degree of freedom is held
+    kRolling = 1u << 3,        // rolling resistance torque (elastic-perfectly-plastic)
+    kLocalDamping = 1u << 4,   // integrator: Cundall local damping
+    kGravity = 1u << 5,        // integrator: body force
+    kFixity = 1u << 6,         // integrator: some degree of freedom is held
+    kAppliedLoad = 1u << 7,    // integrator: constant user forces and torques on bodies
 };
 
 constexpr bool has(unsigned mask, unsigned effect) { return (mask & effect) != 0; }

@@ -15,13 +15,14 @@ struct EnergyLedger {
     double friction = 0.0;            // Coulomb slip
     double local_damping = 0.0;
     double viscous_damping = 0.0;
+    double rolling = 0.0;             // plastic rolling (torque at its cap)
     double wall_work = 0.0;           // work done by moving walls on the bodies
-    double boundary_work = 0.0;       // work done by held degrees of freedom
+    double boundary_work = 0.0;       // work done by held degrees of freedom and applied loads
     // stored energy when tracking started
     double initial_stored = 0.0;
 
     double stored() const { return kinetic + elastic + gravity_potential; }
-    double dissipated() const { return friction + local_damping + viscous_damping; }
+    double dissipated() const { return friction + local_damping + viscous_damping + rolling; }
     double supplied() const { return wall_work + boundary_work; }
     // (stored - initial) + dissipated - supplied: zero for an exact balance.
     double imbalance() const { return stored() - initial_stored + dissipated() - supplied(); }
@@ -30,7 +31,8 @@ struct EnergyLedger {
 // Per-step sums the kernels add into when kTrackEnergy is on.
 struct EnergyStep {
     double kinetic = 0.0, elastic = 0.0, gravity_potential = 0.0;
-    double friction = 0.0, local_damping = 0.0, viscous_damping = 0.0, boundary_work = 0.0, wall_work = 0.0;
+    double friction = 0.0, local_damping = 0.0, viscous_damping = 0.0, rolling = 0.0, boundary_work = 0.0,
+           wall_work = 0.0;
 };
 
 }  // namespace grainlab

@@ -10,7 +10,7 @@ namespace grainlab {
 namespace {
 
 // Integrator variants use their own 4-bit index (see index_of below).
-enum : unsigned { kIEnergy = 1, kIDamping = 2, kIGravity = 4, kIFixity = 8 };
+enum : unsigned { kIEnergy = 1, kIDamping = 2, kIGravity = 4, kIFixity = 8, kIApplied = 16 };
 
 inline double sign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
 
@@ -27,11 +27,20 @@ struct Leapfrog {
         const Vec2* ref = s.ref.data();
         const double hv = a.dt_velocity, hx = a.dt, alpha = a.local_damping;
         double max_d2 = 0.0;
-        double ke = 0.0, pe = 0.0, damp = 0.0, bwork = 0.0;
+        double ke = 0.0, pe = 0.0, damp = 0.0, bwork = 0.0, awork = 0.0;
         for (std::size_t k = 0; k < n; ++k) {
             DiskKin& d = kin[k];
             double fx = load[k].fx, fy = load[k].fy, t = load[k].t;
             load[k] = Load{};
+            if constexpr ((I & kIApplied) != 0) {
+                // Applied loads do work like any force: the leapfrog balance books it below.
+                fx += s.applied[k].fx;
+                fy += s.applied[k].fy;
+                t += s.applied[k].t;
+                if constexpr ((I & kIEnergy) != 0)
+                    awork += 0.5 * hv *
+                             (s.applied[k].fx * d.vx + s.applied[k].fy * d.vy + s.applied[k].t * d.w);
+            }
             if constexpr ((I & kIGravity) != 0) {
                 fx += d.m * a.gravity.x;
                 fy += d.m * a.gravity.y;
@@ -73,6 +82,8 @@ struct Leapfrog {
                 // Damping work over the step with the mean of the two half-step velocities.
                 damp -= 0.5 * hv * (dfx * (d.vx + vx) + dfy * (d.vy + vy) + dt_ * (d.w + w));
             }
+            if constexpr ((I & kIApplied) != 0 && (I & kIEnergy) != 0)
+                awork += 0.5 * hv * (s.applied[k].fx * vx + s.applied[k].fy * vy + s.applied[k].t * w);
             d.vx = vx;
             d.vy = vy;
             d.w = w;
@@ -86,17 +97,18 @@ struct Leapfrog {
             a.energy->kinetic += ke;
             a.energy->gravity_potential += pe;
             a.energy->local_damping += damp;
-            a.energy->boundary_work += bwork;
+            a.energy->boundary_work += bwork + awork;
         }
         return max_d2;
     }
 };
 
-constexpr auto kIntegrators = kernel_table<Leapfrog, 4>();
+constexpr auto kIntegrators = kernel_table<Leapfrog, 5>();
 
 unsigned index_of(unsigned effects) {
     return (has(effects, kTrackEnergy) ? kIEnergy : 0u) | (has(effects, kLocalDamping) ? kIDamping : 0u) |
-           (has(effects, kGravity) ? kIGravity : 0u) | (has(effects, kFixity) ? kIFixity : 0u);
+           (has(effects, kGravity) ? kIGravity : 0u) | (has(effects, kFixity) ? kIFixity : 0u) |
+           (has(effects, kAppliedLoad) ? kIApplied : 0u);
 }
 
 }  // namespace

@@ -14,6 +14,10 @@ void validate(const Material& m, const char* where) {
     require(std::isfinite(m.friction) && m.friction >= 0, where, "friction", ">= 0", m.friction);
     require(std::isfinite(m.damping_ratio) && m.damping_ratio >= 0 && m.damping_ratio < 1, where,
             "damping_ratio", "in [0, 1)", m.damping_ratio);
+    require(std::isfinite(m.rolling_friction) && m.rolling_friction >= 0, where, "rolling_friction", ">= 0",
+            m.rolling_friction);
+    require(std::isfinite(m.rolling_stiffness) && m.rolling_stiffness >= 0, where, "rolling_stiffness",
+            ">= 0 (0: k_s R_r^2)", m.rolling_stiffness);
 }
 
 PairCoefficients combine(const Material& a, const Material& b) {
@@ -22,6 +26,11 @@ PairCoefficients combine(const Material& a, const Material& b) {
     c.ks = (a.ks > 0 && b.ks > 0) ? series(a.ks, b.ks) : 0.0;
     c.friction = std::min(a.friction, b.friction);
     c.damping_ratio = std::max(a.damping_ratio, b.damping_ratio);
+    c.rolling_friction = std::min(a.rolling_friction, b.rolling_friction);
+    // Explicit rolling stiffnesses are per body, in series like kn and ks; a
+    // body without one (e.g. a wall) counts as rigid in rolling.
+    const double ka = a.rolling_stiffness, kb = b.rolling_stiffness;
+    c.rolling_stiffness = (ka > 0 && kb > 0) ? series(ka, kb) : std::max(ka, kb);
     return c;
 }
 
@@ -52,6 +61,10 @@ void MaterialTable::replace(std::size_t index, const Material& m) {
 bool MaterialTable::any_friction() const {
     return std::any_of(materials.begin(), materials.end(),
                        [](const Material& m) { return m.friction > 0 && m.ks > 0; });
+}
+
+bool MaterialTable::any_rolling() const {
+    return std::any_of(pairs.begin(), pairs.end(), [](const PairCoefficients& c) { return c.rolling_friction > 0; });
 }
 
 bool MaterialTable::any_viscous() const {

@@ -14,6 +14,8 @@ struct Material {
     double ks = 2.5e8;            // shear stiffness of the body [N/m]
     double friction = 0.5;        // Coulomb sliding friction coefficient
     double damping_ratio = 0.0;   // viscous normal damping, fraction of critical
+    double rolling_friction = 0.0;   // mu_r: the rolling torque is capped at mu_r R_r |F_n|
+    double rolling_stiffness = 0.0;  // k_r of the body [N m/rad]; 0: the contact uses k_s R_r^2
     std::string name;
 };
 
@@ -23,7 +25,14 @@ void validate(const Material& m, const char* where);
 // that the contact loop reads them from a table instead of combining them.
 struct PairCoefficients {
     double kn = 0.0, ks = 0.0, friction = 0.0, damping_ratio = 0.0;
+    double rolling_friction = 0.0;
+    double rolling_stiffness = 0.0;   // 0: k_s R_r^2 from the pair's radii
 };
+
+// The contact's rolling stiffness for rolling radius rr.
+inline double rolling_stiffness(const PairCoefficients& c, double rr) {
+    return c.rolling_stiffness > 0 ? c.rolling_stiffness : c.ks * rr * rr;
+}
 
 inline double series(double a, double b) { return a * b / (a + b); }
 
@@ -41,6 +50,7 @@ struct MaterialTable {
     std::size_t size() const { return materials.size(); }
     bool any_friction() const;
     bool any_viscous() const;
+    bool any_rolling() const;
 };
 
 }  // namespace grainlab

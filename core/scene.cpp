@@ -96,6 +96,14 @@ void Scene::set_velocity(std::uint32_t id, Vec2 v) {
 
 void Scene::set_omega(std::uint32_t id, double w) { disks_.kin[disk_row(id)].w = w; }
 
+void Scene::set_applied_load(std::uint32_t id, Vec2 force, double torque) {
+    require(std::isfinite(force.x) && std::isfinite(force.y) && std::isfinite(torque), "disk:apply", "load",
+            "finite", torque);
+    const std::size_t row = disk_row(id);
+    if (disks_.applied.empty()) disks_.applied.assign(disks_.size(), Load{});
+    disks_.applied[row] = {force.x, force.y, torque};
+}
+
 std::size_t Scene::wall_index(std::uint32_t id) const {
     for (std::size_t k = 0; k < walls_.size(); ++k)
         if (walls_[k].id == id) return k;
@@ -137,10 +145,12 @@ unsigned Scene::effects() const {
     unsigned e = 0;
     if (materials_.any_friction()) e |= kFriction;
     if (materials_.any_viscous()) e |= kViscous;
+    if (materials_.any_rolling()) e |= kRolling;
     if (settings_.track_energy) e |= kTrackEnergy;
     if (settings_.local_damping > 0) e |= kLocalDamping;
     if (settings_.gravity.x != 0 || settings_.gravity.y != 0) e |= kGravity;
     if (any_fixed_) e |= kFixity;
+    if (!disks_.applied.empty()) e |= kAppliedLoad;
     return e;
 }
 

@@ -84,6 +84,9 @@ public:
     // Velocities change no geometry: no rebuild.
     void set_velocity(std::uint32_t id, Vec2 v);
     void set_omega(std::uint32_t id, double w);
+    // A constant force and torque on the body, added every step (work counted
+    // as boundary work). Zero to remove.
+    void set_applied_load(std::uint32_t id, Vec2 force, double torque);
     std::size_t wall_index(std::uint32_t id) const;
     const std::vector<Wall>& walls() const { return walls_; }
     Wall& wall(std::uint32_t id);                    // velocity and omega may be set

@@ -140,6 +140,7 @@ void Scene::step(std::uint64_t n) {
                 energy_.friction += e.friction;
                 energy_.local_damping += e.local_damping;
                 energy_.viscous_damping += e.viscous_damping;
+                energy_.rolling += e.rolling;
                 energy_.wall_work += e.wall_work;
                 energy_.boundary_work += e.boundary_work;
             }

@@ -62,6 +62,10 @@ StepBound critical_step(const DiskStore& disks, const std::vector<Wall>& walls, 
         const Row6 shear{{-dy * a.tx, dx * a.ty, A.r * a.r, dy * b.tx, -dx * b.ty, B.r * b.r}};
         add_rows(c.kn, normal, &sums[3 * p.i], &sums[3 * p.j]);
         if (c.friction > 0) add_rows(c.ks, shear, &sums[3 * p.i], &sums[3 * p.j]);
+        if (c.rolling_friction > 0) {
+            const Row6 rolling{{0.0, 0.0, a.r, 0.0, 0.0, -b.r}};
+            add_rows(rolling_stiffness(c, A.r * B.r / (A.r + B.r)), rolling, &sums[3 * p.i], &sums[3 * p.j]);
+        }
         if (c.damping_ratio > 0) {
             if (damping_sums.empty()) damping_sums.assign(3 * n, 0.0);
             const double cd = 2.0 * c.damping_ratio * std::sqrt(A.m * B.m / (A.m + B.m) * c.kn);
@@ -80,6 +84,8 @@ StepBound critical_step(const DiskStore& disks, const std::vector<Wall>& walls, 
         const Row6 shear{{-nrm.y * a.tx, nrm.x * a.ty, D.r * a.r, 0, 0, 0}};
         add_rows(c.kn, normal, &sums[3 * p.disk], nullptr);
         if (c.friction > 0) add_rows(c.ks, shear, &sums[3 * p.disk], nullptr);
+        if (c.rolling_friction > 0)
+            add_rows(rolling_stiffness(c, D.r), Row6{{0.0, 0.0, a.r, 0.0, 0.0, 0.0}}, &sums[3 * p.disk], nullptr);
         if (c.damping_ratio > 0) {
             if (damping_sums.empty()) damping_sums.assign(3 * n, 0.0);
             add_rows(2.0 * c.damping_ratio * std::sqrt(D.m * c.kn), normal, &damping_sums[3 * p.disk], nullptr);

@@ -5,7 +5,7 @@
 // the rows from every candidate pair of the Verlet list, not only the touching
 // ones: no pair outside the list can touch before the next rebuild, so the
 // bound holds until then. Translational (k_n, k_s) and rotational
-// (k_s arm^2, and later k_r) stiffness enter through the same rows.
+// (k_s arm^2, and the rolling stiffness k_r) enter through the same rows.
 #pragma once
 
 #include <vector>

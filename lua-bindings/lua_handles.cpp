@@ -129,6 +129,17 @@ int disk_fix(lua_State* L) {
     return 0;
 }
 
+// disk:apply{fx = 0, fy = 0, torque = 0}: a constant load added every step.
+int disk_apply(lua_State* L) {
+    Options o(L, 2, "disk:apply");
+    const Vec2 f{o.number("fx", 0.0), o.number("fy", 0.0)};
+    const double t = o.number("torque", 0.0);
+    o.done();
+    Handle& h = check_handle(L, 1, kDiskType, "disk:apply");
+    h.session->scene.set_applied_load(h.id, f, t);
+    return 0;
+}
+
 int disk_remove(lua_State* L) {
     Handle& h = check_handle(L, 1, kDiskType, "disk:remove");
     if (h.session->running) raise(L, "disk:remove: bodies cannot be removed while the scene runs");
@@ -232,6 +243,7 @@ void register_handles(lua_State* L) {
                                      {"set_omega", guarded<disk_set_omega>},
                                      {"set_position", guarded<disk_set_position>},
                                      {"fix", guarded<disk_fix>},
+                                     {"apply", guarded<disk_apply>},
                                      {"remove", guarded<disk_remove>},
                                      {"exists", guarded<disk_exists>},
                                      {nullptr, nullptr}};

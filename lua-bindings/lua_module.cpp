@@ -3,6 +3,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/rolling_equivalence.hpp"
 #include "lua-bindings/lua_types.hpp"
 #include "lua-bindings/lua_util.hpp"
 
@@ -72,6 +73,14 @@ int params(lua_State* L) {
     return 1;
 }
 
+// grainlab.equivalent_rolling_friction(delta) -> mu_r, R1/R2 (exact equal-area formula)
+int equivalent_rolling(lua_State* L) {
+    const RollingEquivalence e = equivalent_rolling_friction(luaL_checknumber(L, 1));
+    lua_pushnumber(L, e.mu_r);
+    lua_pushnumber(L, e.r1_over_r2);
+    return 2;
+}
+
 int undefined_global(lua_State* L) {
     const char* name = lua_tostring(L, 2);
     return luaL_error(L, "undefined global '%s'", name ? name : "?");
@@ -114,7 +123,10 @@ void make_globals_strict(lua_State* L) {
 int open_module(lua_State* L) {
     register_handles(L);
     register_scene(L);
-    const luaL_Reg functions[] = {{"scene", guarded<new_scene>}, {"params", guarded<params>}, {nullptr, nullptr}};
+    const luaL_Reg functions[] = {{"scene", guarded<new_scene>},
+                                  {"params", guarded<params>},
+                                  {"equivalent_rolling_friction", guarded<equivalent_rolling>},
+                                  {nullptr, nullptr}};
     luaL_newlib(L, functions);
     lua_pushstring(L, GRAINLAB_VERSION);
     lua_setfield(L, -2, "version");

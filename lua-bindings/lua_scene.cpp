@@ -67,6 +67,8 @@ int scene_material(lua_State* L) {
     m.ks = o.number("ks", m.ks);
     m.friction = o.number("friction", m.friction);
     m.damping_ratio = o.number("damping_ratio", m.damping_ratio);
+    m.rolling_friction = o.number("rolling_friction", m.rolling_friction);
+    m.rolling_stiffness = o.number("rolling_stiffness", m.rolling_stiffness);
     m.name = o.string("name", "");
     o.done();
     validate(m, "scene:material");
@@ -338,7 +340,7 @@ int scene_energy(lua_State* L) {
     const std::pair<const char*, double> fields[] = {
         {"kinetic", e.kinetic},         {"elastic", e.elastic},         {"gravity_potential", e.gravity_potential},
         {"friction", e.friction},       {"local_damping", e.local_damping},
-        {"viscous_damping", e.viscous_damping},
+        {"viscous_damping", e.viscous_damping}, {"rolling", e.rolling},
         {"wall_work", e.wall_work},     {"boundary_work", e.boundary_work}, {"stored", e.stored()},
         {"dissipated", e.dissipated()}, {"supplied", e.supplied()},     {"imbalance", e.imbalance()}};
     for (const auto& [k, v] : fields) {

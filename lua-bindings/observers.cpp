@@ -35,6 +35,7 @@ std::vector<HistoryColumn> builtin_columns(const Scene& scene) {
                                                         {"friction", &EnergyLedger::friction},
                                                         {"local_damping", &EnergyLedger::local_damping},
                                                         {"viscous_damping", &EnergyLedger::viscous_damping},
+                                                        {"rolling", &EnergyLedger::rolling},
                                                         {"wall_work", &EnergyLedger::wall_work},
                                                         {"boundary_work", &EnergyLedger::boundary_work}};
         for (const auto& [name, field] : fields)
