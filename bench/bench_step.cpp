@@ -12,15 +12,21 @@ namespace {
 using grainlab::bench::Packing;
 using grainlab::bench::PackingSpec;
 
+enum class Law { frictionless, frictional, rolling };
+
 // Packings are costly to make: build each once per process.
-Packing& packing(std::size_t count, double friction) {
-    static std::map<std::pair<std::size_t, double>, Packing> cache;
-    auto key = std::make_pair(count, friction);
+Packing& packing(std::size_t count, Law law) {
+    static std::map<std::pair<std::size_t, Law>, Packing> cache;
+    auto key = std::make_pair(count, law);
     auto it = cache.find(key);
     if (it == cache.end()) {
         PackingSpec spec;
         spec.count = count;
-        spec.friction = friction;
+        spec.friction = law == Law::frictionless ? 0.0 : 0.5;
+        if (law == Law::rolling) {
+            spec.rolling_friction = 0.14;   // delta = 1.10
+            spec.rolling_stiffness = 500.0;
+        }
         it = cache.emplace(key, grainlab::bench::make_dense_packing(spec)).first;
         // Slow enough to stay quasi-static, fast enough that the pair list is rebuilt now and then.
         grainlab::bench::start_compression(it->second, 0.5);
@@ -28,9 +34,9 @@ Packing& packing(std::size_t count, double friction) {
     return it->second;
 }
 
-void run(benchmark::State& state, double friction) {
+void run(benchmark::State& state, Law law) {
     const auto count = static_cast<std::size_t>(state.range(0));
-    Packing& p = packing(count, friction);
+    Packing& p = packing(count, law);
     grainlab::Scene& s = *p.scene;
     const std::uint64_t steps_per_iteration = 100;
     const grainlab::StageTimes t0 = s.stage_times();
@@ -53,12 +59,14 @@ void run(benchmark::State& state, double friction) {
     state.counters["steps_per_rebuild"] = double(steps) / double(std::max<std::uint64_t>(1, s.stage_times().rebuilds - rebuilds0));
 }
 
-void frictionless(benchmark::State& state) { run(state, 0.0); }
-void frictional(benchmark::State& state) { run(state, 0.5); }
+void frictionless(benchmark::State& state) { run(state, Law::frictionless); }
+void frictional(benchmark::State& state) { run(state, Law::frictional); }
+void rolling(benchmark::State& state) { run(state, Law::rolling); }
 
 }  // namespace
 
 BENCHMARK(frictionless)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(rolling)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(frictional)->Arg(5792)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 BENCHMARK_MAIN();

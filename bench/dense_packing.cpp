@@ -53,6 +53,8 @@ Packing make_dense_packing(const PackingSpec& spec) {
     }
     s.step(3000);
     m.friction = spec.friction;
+    m.rolling_friction = spec.rolling_friction;
+    m.rolling_stiffness = spec.rolling_stiffness;
     s.set_material(mat, m);
     return p;
 }

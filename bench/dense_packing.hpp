@@ -13,6 +13,8 @@ namespace grainlab::bench {
 struct PackingSpec {
     std::size_t count = 5792;
     double friction = 0.5;
+    double rolling_friction = 0.0;    // mu_r; the paper's RL set uses k_r = 500 N m
+    double rolling_stiffness = 0.0;
     double local_damping = 0.7;
     std::uint64_t seed = 1;
 };
