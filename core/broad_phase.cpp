@@ -119,6 +119,8 @@ void BroadPhase::build(const DiskStore& disks, const std::vector<Wall>& walls, d
                 for (std::uint32_t s = cell_start_[cc]; s < cell_start_[cc + 1]; ++s) {
                     const std::uint32_t j = cell_items_[s];
                     if (j <= i) continue;
+                    // Members of one clump never collide with each other.
+                    if (disks.clump[i] != 0xffffffffu && disks.clump[i] == disks.clump[j]) continue;
                     const DiskKin& b = disks.kin[j];
                     const double dx = b.x - a.x, dy = b.y - a.y, reach = a.r + b.r + skin;
                     if (dx * dx + dy * dy < reach * reach)

@@ -82,12 +82,14 @@ template <typename Pair>
 void remap_rows(PairSet<Pair>& set, const std::vector<std::uint32_t>& new_row) {
     std::vector<Pair> pairs;
     std::vector<std::size_t> kept;
+    std::vector<bool> swapped;   // the pair's first body is now its other body
     for (std::size_t k = 0; k < set.size(); ++k) {
         const Pair& p = set.pairs[k];
         if constexpr (std::is_same_v<Pair, DiskPair>) {
             const std::uint32_t a = new_row[p.i], b = new_row[p.j];
             if (a == kDroppedRow || b == kDroppedRow) continue;
             pairs.push_back(make_pair_sorted(a, b));
+            swapped.push_back(a > b);
         } else {
             const std::uint32_t d = new_row[p.disk];
             if (d == kDroppedRow) continue;
@@ -103,6 +105,14 @@ void remap_rows(PairSet<Pair>& set, const std::vector<std::uint32_t>& new_row) {
         if (values->size() == set.pairs.size())
             for (std::size_t k = 0; k < order.size(); ++k) next[k] = (*values)[kept[order[k]]];
         values->swap(next);
+    }
+    // The shear force (along t = perp(n), n from the first body) and the
+    // dashpot force are symmetric in the pair; the rolling torque, the one on
+    // the first body, is antisymmetric: it changes sign with the pair's order.
+    if constexpr (std::is_same_v<Pair, DiskPair>) {
+        if (set.rolling.size() == order.size())
+            for (std::size_t k = 0; k < order.size(); ++k)
+                if (swapped[order[k]]) set.rolling[k] = -set.rolling[k];
     }
     set.pairs.resize(order.size());
     for (std::size_t k = 0; k < order.size(); ++k) set.pairs[k] = pairs[order[k]];

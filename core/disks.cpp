@@ -2,7 +2,7 @@
 
 namespace grainlab {
 
-void DiskStore::push(const DiskKin& k, double inertia, std::uint32_t body_id) {
+void DiskStore::push(const DiskKin& k, double inertia, std::uint32_t body_id, std::uint32_t clump_index) {
     kin.push_back(k);
     load.push_back({});
     inv_mass.push_back(1.0 / k.m);
@@ -11,31 +11,8 @@ void DiskStore::push(const DiskKin& k, double inertia, std::uint32_t body_id) {
     origin.push_back({k.x, k.y});
     ref.push_back({k.x, k.y});
     id.push_back(body_id);
+    clump.push_back(clump_index);
     if (!applied.empty()) applied.push_back({});
-}
-
-void DiskStore::erase(std::size_t row) {
-    const std::size_t last = size() - 1;
-    kin[row] = kin[last];
-    load[row] = load[last];
-    inv_mass[row] = inv_mass[last];
-    inv_inertia[row] = inv_inertia[last];
-    angle[row] = angle[last];
-    origin[row] = origin[last];
-    ref[row] = ref[last];
-    id[row] = id[last];
-    if (!applied.empty()) {
-        applied[row] = applied[last];
-        applied.pop_back();
-    }
-    kin.pop_back();
-    load.pop_back();
-    inv_mass.pop_back();
-    inv_inertia.pop_back();
-    angle.pop_back();
-    origin.pop_back();
-    ref.pop_back();
-    id.pop_back();
 }
 
 namespace {
@@ -58,6 +35,7 @@ void DiskStore::permute(const std::vector<std::uint32_t>& order) {
     gather(origin, order);
     gather(ref, order);
     gather(id, order);
+    gather(clump, order);
     if (!applied.empty()) gather(applied, order);
 }
 

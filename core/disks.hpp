@@ -36,10 +36,10 @@ struct DiskStore {
     std::vector<Vec2> ref;             // centre at the last pair-list build
     std::vector<std::uint32_t> id;     // stable id of each row
     std::vector<Load> applied;         // constant user loads; empty until one is set
+    std::vector<std::uint32_t> clump;  // clump index of a member disk, 0xffffffff for a free disk
 
     std::size_t size() const { return kin.size(); }
-    void push(const DiskKin& k, double inertia, std::uint32_t body_id);
-    void erase(std::size_t row);       // moves the last row into `row`
+    void push(const DiskKin& k, double inertia, std::uint32_t body_id, std::uint32_t clump_index = 0xffffffffu);
     // Row k of the result is row order[k] of this store.
     void permute(const std::vector<std::uint32_t>& order);
 };

@@ -65,27 +65,70 @@ std::vector<std::uint32_t> fill_disks(Scene& scene, const FillDef& def) {
     OccupancyGrid grid(def.xmin, def.ymin, 2.0 * rbig);
     for (const DiskKin& d : scene.disks().kin) grid.insert({d.x, d.y}, d.r);
 
+    // A shape to place: its members as (offset from the centre, radius) at scale 1
+    // and orientation 0; a disk is one member at the centre.
+    std::vector<MemberDisk> shape{{{0.0, 0.0}, 1.0}};
+    double reach = 1.0;   // farthest member edge from the centre, at scale 1
+    double unit = 1.0;    // equal-area radius at scale 1
+    if (def.clump_template) {
+        require(*def.clump_template < scene.clump_templates().size(), where, "template", "an existing template",
+                *def.clump_template);
+        const ClumpTemplate& t = scene.clump_templates()[*def.clump_template];
+        shape = t.members;
+        unit = t.equal_area_radius;
+        reach = 0.0;
+        for (const MemberDisk& m : shape) reach = std::max(reach, norm(m.offset) + m.radius);
+        require(def.xmax - def.xmin > 2 * def.rmax * reach / unit && def.ymax - def.ymin > 2 * def.rmax * reach / unit,
+                where, "region", "larger than the largest clump", def.xmax - def.xmin);
+        rbig = std::max(rbig, def.rmax * reach / unit);
+        grid = OccupancyGrid(def.xmin, def.ymin, 2.0 * rbig);
+        for (const DiskKin& d : scene.disks().kin) grid.insert({d.x, d.y}, d.r);
+    }
+
     Random rng(def.seed);
     const std::size_t attempts = def.max_attempts ? def.max_attempts : 100000;
     std::vector<std::uint32_t> ids;
     ids.reserve(def.count);
+    std::vector<std::pair<Vec2, double>> placed_members;
     for (std::size_t n = 0; n < def.count; ++n) {
-        const double r = rng.uniform(def.rmin, def.rmax);
+        const double size = rng.uniform(def.rmin, def.rmax);
+        const double scale = size / unit, r = reach * scale;
         bool placed = false;
         for (std::size_t a = 0; a < attempts && !placed; ++a) {
             const Vec2 c{rng.uniform(def.xmin + r, def.xmax - r), rng.uniform(def.ymin + r, def.ymax - r)};
-            if (!grid.free(c, r)) continue;
-            grid.insert(c, r);
-            DiskDef d;
-            d.x = c.x;
-            d.y = c.y;
-            d.radius = r;
-            d.material = def.material;
-            ids.push_back(scene.add_disk(d));
+            const double angle = def.clump_template ? rng.uniform(0.0, 2.0 * M_PI) : 0.0;
+            const double cs = std::cos(angle), sn = std::sin(angle);
+            placed_members.clear();
+            bool free = true;
+            for (const MemberDisk& m : shape) {
+                const Vec2 p = c + rotate(scale * m.offset, cs, sn);
+                free = free && grid.free(p, scale * m.radius);
+                placed_members.push_back({p, scale * m.radius});
+            }
+            if (!free) continue;
+            for (const auto& [p, mr] : placed_members) grid.insert(p, mr);
+            if (def.clump_template) {
+                ClumpDef d;
+                d.tmpl = *def.clump_template;
+                d.x = c.x;
+                d.y = c.y;
+                d.angle = angle;
+                d.radius = size;
+                d.material = def.material;
+                ids.push_back(scene.add_clump(d));
+            } else {
+                DiskDef d;
+                d.x = c.x;
+                d.y = c.y;
+                d.radius = size;
+                d.material = def.material;
+                ids.push_back(scene.add_disk(d));
+            }
             placed = true;
         }
         if (!placed)
-            throw InputError(message(where, ": placed only ", n, " of ", def.count, " disks after ", attempts,
+            throw InputError(message(where, ": placed only ", n, " of ", def.count,
+                                     def.clump_template ? " clumps" : " disks", " after ", attempts,
                                      " attempts for the next one; enlarge the region or lower count"));
     }
     return ids;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "core/scene.hpp"
@@ -15,6 +16,9 @@ struct FillDef {
     std::uint64_t seed = 1;
     std::uint32_t material = 0;
     std::size_t max_attempts = 0;                    // per disk; 0: a default
+    // Place clumps of this template instead of disks: equal-area radius uniform
+    // in [rmin, rmax], orientation uniform in [0, 2 pi).
+    std::optional<std::uint32_t> clump_template;
 };
 
 // Adds the disks to `scene` (ids returned in creation order). Existing disks

@@ -9,101 +9,160 @@ namespace grainlab {
 
 namespace {
 
-// Integrator variants use their own 4-bit index (see index_of below).
+// Integrator variants use their own 5-bit index (see index_of below).
 enum : unsigned { kIEnergy = 1, kIDamping = 2, kIGravity = 4, kIFixity = 8, kIApplied = 16 };
 
 inline double sign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
 
+struct Sums {
+    double ke = 0.0, pe = 0.0, damp = 0.0, work = 0.0;
+};
+
+// One rigid body's leapfrog step (three degrees of freedom). `f` is the load
+// from the contacts; gravity, applied load and local damping are added here.
 template <unsigned I>
-struct Leapfrog {
+inline void advance(double& x, double& y, double& vx, double& vy, double& w, double& angle, Load f,
+                    const Load* applied, double m, double inv_m, double inertia, double inv_i,
+                    std::uint32_t fixity, const IntegratorArgs& a, Sums& sums) {
+    const double hv = a.dt_velocity, hx = a.dt, alpha = a.local_damping;
+    if constexpr ((I & kIGravity) != 0) {
+        f.fx += m * a.gravity.x;
+        f.fy += m * a.gravity.y;
+        if constexpr ((I & kIEnergy) != 0) sums.pe -= m * (a.gravity.x * x + a.gravity.y * y);
+    }
+    if constexpr ((I & kIApplied) != 0) {
+        f.fx += applied->fx;
+        f.fy += applied->fy;
+        f.t += applied->t;
+    }
+    double dfx = 0.0, dfy = 0.0, dft = 0.0;
+    if constexpr ((I & kIDamping) != 0) {
+        dfx = -alpha * std::fabs(f.fx) * sign(vx);
+        dfy = -alpha * std::fabs(f.fy) * sign(vy);
+        dft = -alpha * std::fabs(f.t) * sign(w);
+    }
+    double nvx = vx + (f.fx + dfx) * inv_m * hv;
+    double nvy = vy + (f.fy + dfy) * inv_m * hv;
+    double nw = w + (f.t + dft) * inv_i * hv;
+    if constexpr ((I & kIFixity) != 0) {
+        if (fixity != 0) {
+            // A held degree of freedom keeps its velocity; whatever holds it
+            // supplies the force that cancels the load on it.
+            if (fixity & kFixX) {
+                nvx = vx;
+                if constexpr ((I & kIEnergy) != 0) sums.work -= f.fx * vx * hv;
+                dfx = 0.0;
+            }
+            if (fixity & kFixY) {
+                nvy = vy;
+                if constexpr ((I & kIEnergy) != 0) sums.work -= f.fy * vy * hv;
+                dfy = 0.0;
+            }
+            if (fixity & kFixRotation) {
+                nw = w;
+                if constexpr ((I & kIEnergy) != 0) sums.work -= f.t * w * hv;
+                dft = 0.0;
+            }
+        }
+    }
+    if constexpr ((I & kIEnergy) != 0) {
+        sums.ke += 0.5 * (m * (vx * nvx + vy * nvy) + inertia * w * nw);
+        // Work over the step with the mean of the two half-step velocities.
+        sums.damp -= 0.5 * hv * (dfx * (vx + nvx) + dfy * (vy + nvy) + dft * (w + nw));
+        if constexpr ((I & kIApplied) != 0)
+            sums.work += 0.5 * hv * (applied->fx * (vx + nvx) + applied->fy * (vy + nvy) + applied->t * (w + nw));
+    }
+    vx = nvx;
+    vy = nvy;
+    w = nw;
+    x += nvx * hx;
+    y += nvy * hx;
+    angle += nw * hx;
+}
+
+template <unsigned I>
+void book(const IntegratorArgs& a, const Sums& s) {
+    if constexpr ((I & kIEnergy) != 0) {
+        a.energy->kinetic += s.ke;
+        a.energy->gravity_potential += s.pe;
+        a.energy->local_damping += s.damp;
+        a.energy->boundary_work += s.work;
+    } else {
+        (void)a, (void)s;
+    }
+}
+
+template <unsigned I>
+struct DiskLeapfrog {
     static double run(const IntegratorArgs& a) {
         DiskStore& s = *a.disks;
-        const std::size_t n = s.size();
         DiskKin* kin = s.kin.data();
         Load* load = s.load.data();
-        const double* inv_m = s.inv_mass.data();
-        const double* inv_i = s.inv_inertia.data();
-        double* angle = s.angle.data();
         const Vec2* ref = s.ref.data();
-        const double hv = a.dt_velocity, hx = a.dt, alpha = a.local_damping;
         double max_d2 = 0.0;
-        double ke = 0.0, pe = 0.0, damp = 0.0, bwork = 0.0, awork = 0.0;
-        for (std::size_t k = 0; k < n; ++k) {
+        Sums sums;
+        for (std::size_t k = 0; k < a.free_disks; ++k) {
             DiskKin& d = kin[k];
-            double fx = load[k].fx, fy = load[k].fy, t = load[k].t;
+            const Load f = load[k];
             load[k] = Load{};
-            if constexpr ((I & kIApplied) != 0) {
-                // Applied loads do work like any force: the leapfrog balance books it below.
-                fx += s.applied[k].fx;
-                fy += s.applied[k].fy;
-                t += s.applied[k].t;
-                if constexpr ((I & kIEnergy) != 0)
-                    awork += 0.5 * hv *
-                             (s.applied[k].fx * d.vx + s.applied[k].fy * d.vy + s.applied[k].t * d.w);
-            }
-            if constexpr ((I & kIGravity) != 0) {
-                fx += d.m * a.gravity.x;
-                fy += d.m * a.gravity.y;
-                if constexpr ((I & kIEnergy) != 0) pe -= d.m * (a.gravity.x * d.x + a.gravity.y * d.y);
-            }
-            double dfx = 0.0, dfy = 0.0, dt_ = 0.0;
-            if constexpr ((I & kIDamping) != 0) {
-                dfx = -alpha * std::fabs(fx) * sign(d.vx);
-                dfy = -alpha * std::fabs(fy) * sign(d.vy);
-                dt_ = -alpha * std::fabs(t) * sign(d.w);
-            }
-            double vx = d.vx + (fx + dfx) * inv_m[k] * hv;
-            double vy = d.vy + (fy + dfy) * inv_m[k] * hv;
-            double w = d.w + (t + dt_) * inv_i[k] * hv;
-            if constexpr ((I & kIFixity) != 0) {
-                if (d.fixity != 0) {
-                    // A held degree of freedom keeps its velocity; whatever holds it
-                    // supplies the force that cancels the load on it.
-                    if (d.fixity & kFixX) {
-                        vx = d.vx;
-                        if constexpr ((I & kIEnergy) != 0) bwork -= fx * vx * hv;
-                        dfx = 0.0;
-                    }
-                    if (d.fixity & kFixY) {
-                        vy = d.vy;
-                        if constexpr ((I & kIEnergy) != 0) bwork -= fy * vy * hv;
-                        dfy = 0.0;
-                    }
-                    if (d.fixity & kFixRotation) {
-                        w = d.w;
-                        if constexpr ((I & kIEnergy) != 0) bwork -= t * w * hv;
-                        dt_ = 0.0;
-                    }
-                }
-            }
-            if constexpr ((I & kIEnergy) != 0) {
-                const double m = d.m, inertia = 1.0 / inv_i[k];
-                ke += 0.5 * (m * (d.vx * vx + d.vy * vy) + inertia * d.w * w);
-                // Damping work over the step with the mean of the two half-step velocities.
-                damp -= 0.5 * hv * (dfx * (d.vx + vx) + dfy * (d.vy + vy) + dt_ * (d.w + w));
-            }
-            if constexpr ((I & kIApplied) != 0 && (I & kIEnergy) != 0)
-                awork += 0.5 * hv * (s.applied[k].fx * vx + s.applied[k].fy * vy + s.applied[k].t * w);
-            d.vx = vx;
-            d.vy = vy;
-            d.w = w;
-            d.x += vx * hx;
-            d.y += vy * hx;
-            angle[k] += w * hx;
+            const Load* applied = (I & kIApplied) != 0 ? &s.applied[k] : nullptr;
+            advance<I>(d.x, d.y, d.vx, d.vy, d.w, s.angle[k], f, applied, d.m, s.inv_mass[k],
+                       (I & kIEnergy) != 0 ? 1.0 / s.inv_inertia[k] : 0.0, s.inv_inertia[k], d.fixity, a, sums);
             const double ex = d.x - ref[k].x, ey = d.y - ref[k].y;
             max_d2 = std::max(max_d2, ex * ex + ey * ey);
         }
-        if constexpr ((I & kIEnergy) != 0) {
-            a.energy->kinetic += ke;
-            a.energy->gravity_potential += pe;
-            a.energy->local_damping += damp;
-            a.energy->boundary_work += bwork + awork;
-        }
+        book<I>(a, sums);
         return max_d2;
     }
 };
 
-constexpr auto kIntegrators = kernel_table<Leapfrog, 5>();
+template <unsigned I>
+struct ClumpLeapfrog {
+    static double run(const IntegratorArgs& a) {
+        DiskStore& s = *a.disks;
+        ClumpStore& c = *a.clumps;
+        DiskKin* kin = s.kin.data();
+        Load* load = s.load.data();
+        double max_d2 = 0.0;
+        Sums sums;
+        for (std::size_t k = 0; k < c.size(); ++k) {
+            // Gather: the members' forces, and their moments about the centroid.
+            const Vec2 centre = c.pos[k];
+            Load f;
+            for (std::uint32_t m = c.first[k]; m < c.first[k + 1]; ++m) {
+                const std::uint32_t row = c.member_row[m];
+                const Load l = load[row];
+                load[row] = Load{};
+                f.fx += l.fx;
+                f.fy += l.fy;
+                f.t += l.t + cross(Vec2{kin[row].x, kin[row].y} - centre, {l.fx, l.fy});
+            }
+            const Load* applied = (I & kIApplied) != 0 ? &c.applied[k] : nullptr;
+            advance<I>(c.pos[k].x, c.pos[k].y, c.vel[k].x, c.vel[k].y, c.w[k], c.angle[k], f, applied, c.mass[k],
+                       c.inv_mass[k], c.inertia[k], c.inv_inertia[k], c.fixity[k], a, sums);
+            // Place the members: x = X + R(angle) offset, v = V + w x (x - X).
+            const double cs = std::cos(c.angle[k]), sn = std::sin(c.angle[k]);
+            for (std::uint32_t m = c.first[k]; m < c.first[k + 1]; ++m) {
+                const std::uint32_t row = c.member_row[m];
+                const Vec2 arm = rotate(c.member_offset[m], cs, sn);
+                DiskKin& d = kin[row];
+                d.x = c.pos[k].x + arm.x;
+                d.y = c.pos[k].y + arm.y;
+                d.vx = c.vel[k].x - c.w[k] * arm.y;
+                d.vy = c.vel[k].y + c.w[k] * arm.x;
+                d.w = c.w[k];
+                s.angle[row] = c.angle[k];
+                const double ex = d.x - s.ref[row].x, ey = d.y - s.ref[row].y;
+                max_d2 = std::max(max_d2, ex * ex + ey * ey);
+            }
+        }
+        book<I>(a, sums);
+        return max_d2;
+    }
+};
+
+constexpr auto kDiskIntegrators = kernel_table<DiskLeapfrog, 5>();
+constexpr auto kClumpIntegrators = kernel_table<ClumpLeapfrog, 5>();
 
 unsigned index_of(unsigned effects) {
     return (has(effects, kTrackEnergy) ? kIEnergy : 0u) | (has(effects, kLocalDamping) ? kIDamping : 0u) |
@@ -113,6 +172,7 @@ unsigned index_of(unsigned effects) {
 
 }  // namespace
 
-IntegrateFn integrator(unsigned effects) { return kIntegrators[index_of(effects)]; }
+IntegrateFn disk_integrator(unsigned effects) { return kDiskIntegrators[index_of(effects)]; }
+IntegrateFn clump_integrator(unsigned effects) { return kClumpIntegrators[index_of(effects)]; }
 
 }  // namespace grainlab

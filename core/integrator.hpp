@@ -1,8 +1,10 @@
-// Central-difference (leapfrog) integration of disks, as PFC: velocities live
-// at half steps, positions at whole steps. Local damping, gravity, held
-// degrees of freedom and energy bookkeeping are compiled in only when used.
+// Central-difference (leapfrog) integration, as PFC: velocities live at half
+// steps, positions at whole steps. Local damping, gravity, held degrees of
+// freedom, applied loads and energy bookkeeping are compiled in only when
+// used. Free disks and rigid clumps share one per-body update.
 #pragma once
 
+#include "core/clumps.hpp"
 #include "core/disks.hpp"
 #include "core/energy.hpp"
 #include "core/vec2.hpp"
@@ -11,16 +13,20 @@ namespace grainlab {
 
 struct IntegratorArgs {
     DiskStore* disks;
+    std::size_t free_disks;   // rows [0, free_disks) are free disks; the rest clump members
+    ClumpStore* clumps;
     Vec2 gravity;
-    double local_damping;   // alpha in F_d = -alpha |F| sign(v), per degree of freedom
-    double dt_velocity;     // (dt(n-1/2) + dt(n+1/2)) / 2: the velocity update's step
-    double dt;              // dt(n+1/2): the position update's step
+    double local_damping;     // alpha in F_d = -alpha |F| sign(v), per degree of freedom
+    double dt_velocity;       // (dt(n-1/2) + dt(n+1/2)) / 2: the velocity update's step
+    double dt;                // dt(n+1/2): the position update's step
     EnergyStep* energy;
 };
 
-// Advances every disk, clears its load, and returns the largest squared
-// displacement since the last pair-list build.
+// Each advances its bodies, clears the loads it read, and returns the largest
+// squared displacement of a disk (member disks included) since the last
+// pair-list build.
 using IntegrateFn = double (*)(const IntegratorArgs&);
-IntegrateFn integrator(unsigned effects);
+IntegrateFn disk_integrator(unsigned effects);
+IntegrateFn clump_integrator(unsigned effects);
 
 }  // namespace grainlab

@@ -13,7 +13,8 @@ struct ContactCounts {
 };
 ContactCounts contact_counts(const Scene& scene);
 
-// Mean number of contacts per body, (2 N_disk-disk + N_disk-wall) / N_bodies.
+// Mean number of contacts per body, (2 N_disk-disk + N_disk-wall) / N_bodies
+// (a clump touching another through two member pairs counts two).
 double coordination_number(const Scene& scene);
 
 }  // namespace grainlab

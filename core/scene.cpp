@@ -34,6 +34,9 @@ std::uint32_t Scene::add_disk(const DiskDef& def) {
     DiskKin k{def.x, def.y, def.vx, def.vy, def.omega, def.radius, mass, def.material, def.fixity};
     disks_.push(k, 0.5 * mass * def.radius * def.radius, id);
     row_of_id_.push_back(disks_.size() - 1);
+    id_is_clump_.resize(row_of_id_.size(), false);
+    // A free disk added after members must move before them: the next rebuild re-sorts.
+    if (!clumps_.member_row.empty()) partitioned_ = false;
     dirty_ = true;
     return id;
 }
@@ -61,24 +64,131 @@ std::uint32_t Scene::add_wall(const WallDef& def) {
 
 void Scene::remove_disk(std::uint32_t id) {
     const std::size_t row = disk_row(id);
-    const std::size_t last = disks_.size() - 1;
-    std::vector<std::uint32_t> new_row(disks_.size());
-    for (std::size_t k = 0; k < new_row.size(); ++k) new_row[k] = static_cast<std::uint32_t>(k);
-    new_row[row] = kDroppedRow;
-    new_row[last] = static_cast<std::uint32_t>(row);
-    if (row == last) new_row[row] = kDroppedRow;
-    remap_rows(disk_pairs_, new_row);
-    remap_rows(wall_pairs_, new_row);
-    row_of_id_[disks_.id[last]] = row;
+    std::vector<std::uint32_t> order;
+    order.reserve(disks_.size() - 1);
+    for (std::size_t k = 0; k < disks_.size(); ++k)
+        if (k != row) order.push_back(static_cast<std::uint32_t>(k));
+    permute_rows(order);
     row_of_id_[id] = kNoRow;
-    disks_.erase(row);
+    if (row < free_disks_) --free_disks_;
     dirty_ = true;
 }
 
-bool Scene::has_disk(std::uint32_t id) const { return id < row_of_id_.size() && row_of_id_[id] != kNoRow; }
+std::uint32_t Scene::add_clump_template(ClumpTemplate t) {
+    require(!t.members.empty() && t.area > 0, "clump template", "members", "at least one disk", t.members.size());
+    templates_.push_back(std::move(t));
+    return static_cast<std::uint32_t>(templates_.size() - 1);
+}
+
+std::uint32_t Scene::add_clump(const ClumpDef& def) {
+    const char* where = "clump";
+    require(def.tmpl < templates_.size(), where, "template", "an existing clump template", def.tmpl);
+    require(std::isfinite(def.radius) && def.radius > 0, where, "radius", "> 0", def.radius);
+    require(std::isfinite(def.x) && std::isfinite(def.y) && std::isfinite(def.angle), where, "x, y, angle",
+            "finite", def.x);
+    require(std::isfinite(def.vx) && std::isfinite(def.vy) && std::isfinite(def.omega), where, "velocity",
+            "finite", def.vx);
+    require(def.material < materials_.size(), where, "material", "an existing material", def.material);
+    require(def.fixity <= (kFixX | kFixY | kFixRotation), where, "fixity", "a combination of x, y, rotation",
+            def.fixity);
+    const ClumpTemplate& t = templates_[def.tmpl];
+    const double scale = def.radius / t.equal_area_radius;
+    const double density = materials_.materials[def.material].density;
+    const double mass = density * t.area * scale * scale;
+    const double inertia = density * t.polar_moment * scale * scale * scale * scale;
+    const auto id = static_cast<std::uint32_t>(row_of_id_.size());
+    const std::size_t c = clumps_.size();
+    ClumpStore& cs = clumps_;
+    cs.id.push_back(id);
+    cs.tmpl.push_back(def.tmpl);
+    cs.fixity.push_back(def.fixity);
+    cs.scale.push_back(scale);
+    cs.pos.push_back({def.x, def.y});
+    cs.vel.push_back({def.vx, def.vy});
+    cs.angle.push_back(def.angle);
+    cs.w.push_back(def.omega);
+    cs.mass.push_back(mass);
+    cs.inertia.push_back(inertia);
+    cs.inv_mass.push_back(1.0 / mass);
+    cs.inv_inertia.push_back(1.0 / inertia);
+    if (!cs.applied.empty()) cs.applied.push_back({});
+    if (cs.first.empty()) cs.first.push_back(0);
+    for (const MemberDisk& m : t.members) {
+        cs.member_row.push_back(static_cast<std::uint32_t>(disks_.size()));
+        cs.member_offset.push_back(scale * m.offset);
+        // Members carry the clump's mass (for the dashpot's effective mass) and fixity.
+        DiskKin k{0, 0, 0, 0, 0, scale * m.radius, mass, def.material, def.fixity};
+        disks_.push(k, inertia, id, static_cast<std::uint32_t>(c));
+    }
+    cs.first.push_back(static_cast<std::uint32_t>(cs.member_row.size()));
+    place_members(c);
+    for (std::uint32_t m = cs.first[c]; m < cs.first[c + 1]; ++m) {
+        const DiskKin& k = disks_.kin[cs.member_row[m]];
+        disks_.origin[cs.member_row[m]] = disks_.ref[cs.member_row[m]] = {k.x, k.y};
+    }
+    row_of_id_.push_back(c);
+    id_is_clump_.resize(row_of_id_.size(), false);
+    id_is_clump_[id] = true;
+    dirty_ = true;
+    return id;
+}
+
+void Scene::place_members(std::size_t c) {
+    ClumpStore& cs = clumps_;
+    const double co = std::cos(cs.angle[c]), sn = std::sin(cs.angle[c]);
+    for (std::uint32_t m = cs.first[c]; m < cs.first[c + 1]; ++m) {
+        const Vec2 arm = rotate(cs.member_offset[m], co, sn);
+        DiskKin& d = disks_.kin[cs.member_row[m]];
+        d.x = cs.pos[c].x + arm.x;
+        d.y = cs.pos[c].y + arm.y;
+        d.vx = cs.vel[c].x - cs.w[c] * arm.y;
+        d.vy = cs.vel[c].y + cs.w[c] * arm.x;
+        d.w = cs.w[c];
+        disks_.angle[cs.member_row[m]] = cs.angle[c];
+    }
+}
+
+void Scene::permute_rows(const std::vector<std::uint32_t>& order) {
+    std::vector<std::uint32_t> new_row(disks_.size(), kDroppedRow);
+    for (std::size_t k = 0; k < order.size(); ++k) new_row[order[k]] = static_cast<std::uint32_t>(k);
+    remap_rows(disk_pairs_, new_row);
+    remap_rows(wall_pairs_, new_row);
+    disks_.permute(order);
+    for (std::uint32_t& r : clumps_.member_row) r = new_row[r];
+    for (std::size_t k = 0; k < disks_.size(); ++k)
+        if (disks_.clump[k] == kNoClump) row_of_id_[disks_.id[k]] = k;
+}
+
+std::size_t Scene::free_disks() const {
+    return disks_.size() - clumps_.member_row.size();
+}
+
+bool Scene::has_clump(std::uint32_t id) const {
+    return id < row_of_id_.size() && id_is_clump_[id] && row_of_id_[id] != kNoRow;
+}
+
+std::size_t Scene::clump_index(std::uint32_t id) const {
+    if (id >= row_of_id_.size()) throw InputError(message("no body with id ", id));
+    if (!id_is_clump_[id]) throw InputError(message("body ", id, " is a disk, not a clump"));
+    return row_of_id_[id];
+}
+
+void Scene::set_clump_velocity(std::uint32_t id, Vec2 v, double omega) {
+    require(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(omega), "clump:set_velocity", "velocity",
+            "finite", v.x);
+    const std::size_t c = clump_index(id);
+    clumps_.vel[c] = v;
+    clumps_.w[c] = omega;
+    place_members(c);
+}
+
+bool Scene::has_disk(std::uint32_t id) const {
+    return id < row_of_id_.size() && !id_is_clump_[id] && row_of_id_[id] != kNoRow;
+}
 
 std::size_t Scene::disk_row(std::uint32_t id) const {
     if (id >= row_of_id_.size()) throw InputError(message("no body with id ", id));
+    if (id_is_clump_[id]) throw InputError(message("body ", id, " is a clump, not a disk"));
     if (row_of_id_[id] == kNoRow) throw InputError(message("body ", id, " was removed"));
     return row_of_id_[id];
 }
@@ -99,9 +209,12 @@ void Scene::set_omega(std::uint32_t id, double w) { disks_.kin[disk_row(id)].w =
 void Scene::set_applied_load(std::uint32_t id, Vec2 force, double torque) {
     require(std::isfinite(force.x) && std::isfinite(force.y) && std::isfinite(torque), "disk:apply", "load",
             "finite", torque);
-    const std::size_t row = disk_row(id);
     if (disks_.applied.empty()) disks_.applied.assign(disks_.size(), Load{});
-    disks_.applied[row] = {force.x, force.y, torque};
+    if (clumps_.applied.empty()) clumps_.applied.assign(clumps_.size(), Load{});
+    if (has_clump(id))
+        clumps_.applied[clump_index(id)] = {force.x, force.y, torque};
+    else
+        disks_.applied[disk_row(id)] = {force.x, force.y, torque};
 }
 
 std::size_t Scene::wall_index(std::uint32_t id) const {
@@ -114,6 +227,8 @@ Wall& Scene::wall(std::uint32_t id) { return walls_[wall_index(id)]; }
 
 void Scene::scale_radii(double factor) {
     require(std::isfinite(factor) && factor > 0, "scene:scale_radii", "factor", "> 0", factor);
+    require(clumps_.size() == 0, "scene:scale_radii", "scene", "without clumps (not supported yet)",
+            clumps_.size());
     for (std::size_t k = 0; k < disks_.size(); ++k) {
         DiskKin& d = disks_.kin[k];
         d.r *= factor;

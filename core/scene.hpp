@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "core/broad_phase.hpp"
+#include "core/clump_template.hpp"
+#include "core/clumps.hpp"
 #include "core/contacts.hpp"
 #include "core/disks.hpp"
 #include "core/energy.hpp"
@@ -32,6 +34,16 @@ void validate(const SceneSettings& s, const char* where);
 
 struct DiskDef {
     double x = 0, y = 0, radius = 0;
+    double vx = 0, vy = 0, omega = 0;
+    std::uint32_t material = 0;
+    std::uint32_t fixity = kFreeAll;
+};
+
+struct ClumpDef {
+    std::uint32_t tmpl = 0;      // index from add_clump_template
+    double x = 0, y = 0;         // centroid
+    double angle = 0;            // rotation of the template [rad]
+    double radius = 0;           // equal-area radius R2 (the template is scaled to it)
     double vx = 0, vy = 0, omega = 0;
     std::uint32_t material = 0;
     std::uint32_t fixity = kFreeAll;
@@ -67,6 +79,8 @@ public:
     std::uint32_t add_material(const Material& m);
     std::uint32_t add_disk(const DiskDef& def);
     std::uint32_t add_wall(const WallDef& def);
+    std::uint32_t add_clump_template(ClumpTemplate t);
+    std::uint32_t add_clump(const ClumpDef& def);   // a body id, in the same id space as disks
     void remove_disk(std::uint32_t id);
 
     // --- stepping ---
@@ -79,6 +93,12 @@ public:
     // --- state access by id ---
     bool has_disk(std::uint32_t id) const;
     std::size_t disk_row(std::uint32_t id) const;   // throws InputError for a bad id
+    bool has_clump(std::uint32_t id) const;
+    std::size_t clump_index(std::uint32_t id) const;   // throws InputError for a bad id
+    const ClumpStore& clumps() const { return clumps_; }
+    const std::vector<ClumpTemplate>& clump_templates() const { return templates_; }
+    std::size_t body_count() const { return free_disks() + clumps_.size(); }
+    std::size_t free_disks() const;
     const DiskStore& disks() const { return disks_; }
     DiskStore& disks_mutable();                      // marks pair list dirty
     // Velocities change no geometry: no rebuild.
@@ -87,6 +107,7 @@ public:
     // A constant force and torque on the body, added every step (work counted
     // as boundary work). Zero to remove.
     void set_applied_load(std::uint32_t id, Vec2 force, double torque);
+    void set_clump_velocity(std::uint32_t id, Vec2 v, double omega);
     std::size_t wall_index(std::uint32_t id) const;
     const std::vector<Wall>& walls() const { return walls_; }
     Wall& wall(std::uint32_t id);                    // velocity and omega may be set
@@ -114,6 +135,8 @@ public:
 private:
     void rebuild();
     void sort_by_cell();
+    void permute_rows(const std::vector<std::uint32_t>& order);
+    void place_members(std::size_t clump);
     bool needs_rebuild(double max_disk_d2) const;
     void choose_step();
     void advance_walls(EnergyStep& e);
@@ -123,7 +146,12 @@ private:
     MaterialTable materials_;
     DiskStore disks_;
     std::vector<Wall> walls_;
-    std::vector<std::size_t> row_of_id_;   // kNoRow once removed
+    std::vector<std::size_t> row_of_id_;   // disk row, or clump index for a clump id; kNoRow once removed
+    std::vector<bool> id_is_clump_;
+    std::vector<ClumpTemplate> templates_;
+    ClumpStore clumps_;
+    std::size_t free_disks_ = 0;           // rows [0, free_disks_) once partitioned by a rebuild
+    bool partitioned_ = true;
     std::uint32_t next_wall_id_ = 0;
     BroadPhase broad_;
     DiskPairs disk_pairs_;

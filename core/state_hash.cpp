@@ -33,10 +33,15 @@ std::uint64_t state_hash(const Scene& scene) {
         h.add(std::uint64_t(d.id[k]));
         for (double v : {q.x, q.y, q.vx, q.vy, q.w, q.r, d.angle[k]}) h.add(v);
     }
+    const ClumpStore& c = scene.clumps();
+    for (std::size_t k = 0; k < c.size(); ++k)
+        for (double v : {c.pos[k].x, c.pos[k].y, c.vel[k].x, c.vel[k].y, c.angle[k], c.w[k]}) h.add(v);
     for (const Wall& w : scene.walls())
         for (double v : {w.a.x, w.a.y, w.b.x, w.b.y, w.force.x, w.force.y, w.moment}) h.add(v);
     for (double s : scene.disk_pairs().shear) h.add(s);
     for (double s : scene.wall_pairs().shear) h.add(s);
+    for (double s : scene.disk_pairs().rolling) h.add(s);
+    for (double s : scene.wall_pairs().rolling) h.add(s);
     h.add(scene.time());
     h.add(std::uint64_t(scene.steps()));
     return h.h;

@@ -38,20 +38,20 @@ double mean_radius(const DiskStore& disks) {
 // stored again in grid-cell order so that a pair's two ends share cache lines.
 constexpr std::uint64_t kSortEvery = 20;
 
+// Also restores the partition: free disks first, clump members after them.
 void Scene::sort_by_cell() {
-    const std::vector<std::uint32_t> order = broad_.spatial_order(disks_, skin_);
-    std::vector<std::uint32_t> new_row(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k) new_row[order[k]] = static_cast<std::uint32_t>(k);
-    disks_.permute(order);
-    for (std::size_t k = 0; k < disks_.size(); ++k) row_of_id_[disks_.id[k]] = k;
-    remap_rows(disk_pairs_, new_row);
-    remap_rows(wall_pairs_, new_row);
+    std::vector<std::uint32_t> order = broad_.spatial_order(disks_, skin_);
+    std::stable_partition(order.begin(), order.end(), [this](std::uint32_t r) { return disks_.clump[r] == kNoClump; });
+    permute_rows(order);
+    free_disks_ = free_disks();
+    partitioned_ = true;
 }
 
 void Scene::rebuild() {
     auto t = Clock::now();
     if (skin_ <= 0.0) skin_ = settings_.skin > 0 ? settings_.skin : 0.2 * mean_radius(disks_);
-    if (times_.rebuilds % kSortEvery == 0) sort_by_cell();
+    if (times_.rebuilds % kSortEvery == 0 || !partitioned_) sort_by_cell();
+    free_disks_ = free_disks();
     broad_.build(disks_, walls_, skin_, fresh_disk_pairs_, fresh_wall_pairs_);
     merge_state(disk_pairs_, fresh_disk_pairs_);
     merge_state(wall_pairs_, fresh_wall_pairs_);
@@ -68,7 +68,7 @@ void Scene::choose_step() {
     if (settings_.dt > 0) {
         dt_ = settings_.dt;
     } else {
-        const double target = settings_.dt_safety * critical_step(disks_, walls_, materials_, disk_pairs_,
+        const double target = settings_.dt_safety * critical_step(disks_, clumps_, walls_, materials_, disk_pairs_,
                                                                   wall_pairs_).critical_dt;
         // Shrink at once (stability); grow only past 10% so the step does not jitter.
         if (dt_ == 0.0 || target < dt_ || target > 1.1 * dt_) dt_ = std::isfinite(target) ? target : dt_;
@@ -79,7 +79,7 @@ void Scene::choose_step() {
 
 StepBound Scene::step_bound() {
     if (dirty_) rebuild();
-    return critical_step(disks_, walls_, materials_, disk_pairs_, wall_pairs_);
+    return critical_step(disks_, clumps_, walls_, materials_, disk_pairs_, wall_pairs_);
 }
 
 bool Scene::needs_rebuild(double max_disk_d2) const {
@@ -109,7 +109,8 @@ void Scene::step(std::uint64_t n) {
     const unsigned fx = effects();
     const DiskContactFn disk_kernel = disk_contact_kernel(fx);
     const WallContactFn wall_kernel = wall_contact_kernel(fx);
-    const IntegrateFn integrate = integrator(fx);
+    const IntegrateFn integrate_disks = disk_integrator(fx);
+    const IntegrateFn integrate_clumps = clumps_.size() ? clump_integrator(fx) : nullptr;
     const bool track = has(fx, kTrackEnergy);
     for (std::uint64_t s = 0; s < n; ++s) {
         auto t = Clock::now();
@@ -121,8 +122,10 @@ void Scene::step(std::uint64_t n) {
         wall_kernel(WallContactArgs{base, &wall_pairs_, &walls_});
         times_.contacts += seconds_since(t);
 
-        const double max_d2 = integrate(
-            {&disks_, settings_.gravity, settings_.local_damping, 0.5 * (dt_prev_ + dt_), dt_, &e});
+        const IntegratorArgs args{&disks_, free_disks_, &clumps_, settings_.gravity, settings_.local_damping,
+                                  0.5 * (dt_prev_ + dt_), dt_, &e};
+        double max_d2 = integrate_disks(args);
+        if (integrate_clumps) max_d2 = std::max(max_d2, integrate_clumps(args));
         times_.integrate += seconds_since(t);
         advance_walls(e);
         times_.walls += seconds_since(t);

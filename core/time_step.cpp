@@ -20,16 +20,46 @@ struct Row6 {
     }
 };
 
-struct Scales {
-    double t, r;   // 1/sqrt(m), 1/sqrt(I) per body, zero where held
-    double tx, ty;
+// One end of a contact as the rigid body that carries it: where its
+// Gershgorin rows are, its mass scalings (zero where held), and its centroid
+// (a clump member's contacts turn the clump about the clump's centroid).
+struct Body {
+    std::size_t rows;     // index of the body's first of three row sums
+    double tx, ty, r;     // 1/sqrt(m), 1/sqrt(m), 1/sqrt(I), zero where held
+    Vec2 centre;
 };
 
-Scales scales_of(const DiskStore& disks, std::size_t k) {
-    const auto fix = disks.kin[k].fixity;
-    const double st = std::sqrt(disks.inv_mass[k]);
-    return {st, (fix & kFixRotation) ? 0.0 : std::sqrt(disks.inv_inertia[k]), (fix & kFixX) ? 0.0 : st,
-            (fix & kFixY) ? 0.0 : st};
+Body body_of(const DiskStore& disks, const ClumpStore& clumps, std::size_t row) {
+    const std::uint32_t c = disks.clump[row];
+    const auto fix = disks.kin[row].fixity;
+    double im, ii;
+    Body b;
+    if (c == kNoClump) {
+        im = disks.inv_mass[row], ii = disks.inv_inertia[row];
+        b.rows = 3 * row;
+        b.centre = {disks.kin[row].x, disks.kin[row].y};
+    } else {
+        im = clumps.inv_mass[c], ii = clumps.inv_inertia[c];
+        b.rows = 3 * (disks.size() + c);
+        b.centre = clumps.pos[c];
+    }
+    const double st = std::sqrt(im);
+    b.tx = (fix & kFixX) ? 0.0 : st;
+    b.ty = (fix & kFixY) ? 0.0 : st;
+    b.r = (fix & kFixRotation) ? 0.0 : std::sqrt(ii);
+    return b;
+}
+
+// The rows of one direction d (unit) acting at point p: for the first body
+// (d, arm x d), for the second the negative; `second` may be null (a wall).
+Row6 direction_row(Vec2 d, Vec2 p, const Body& a, const Body* b) {
+    Row6 row{{d.x * a.tx, d.y * a.ty, cross(p - a.centre, d) * a.r, 0.0, 0.0, 0.0}};
+    if (b) {
+        row.v[3] = -d.x * b->tx;
+        row.v[4] = -d.y * b->ty;
+        row.v[5] = -cross(p - b->centre, d) * b->r;
+    }
+    return row;
 }
 
 // Add k * |row_p| * |row|_1 to each of the six Gershgorin row sums.
@@ -42,67 +72,66 @@ void add_rows(double k, const Row6& row, double* sums_i, double* sums_j) {
 
 }  // namespace
 
-StepBound critical_step(const DiskStore& disks, const std::vector<Wall>& walls, const MaterialTable& materials,
-                        const DiskPairs& disk_pairs, const WallPairs& wall_pairs) {
+StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const std::vector<Wall>& walls,
+                        const MaterialTable& materials, const DiskPairs& disk_pairs, const WallPairs& wall_pairs) {
     const std::size_t n = disks.size();
-    std::vector<double> sums(3 * n, 0.0);
+    std::vector<double> sums(3 * (n + clumps.size()), 0.0);
     // Gershgorin row sums of the mass-normalised dashpot matrix, built like the
     // normal stiffness rows with c = 2 z sqrt(m_eff kn) (see below).
     std::vector<double> damping_sums;
+    // Adds one contact's rows; `b` is null for a wall contact.
+    auto add_contact = [&](const PairCoefficients& c, Vec2 nrm, Vec2 point, const Body& a, const Body* b,
+                           double rolling_radius, double m_eff) {
+        double* sa = &sums[a.rows];
+        double* sb = b ? &sums[b->rows] : nullptr;
+        const Row6 normal = direction_row(nrm, point, a, b);
+        add_rows(c.kn, normal, sa, sb);
+        if (c.friction > 0) add_rows(c.ks, direction_row(perp(nrm), point, a, b), sa, sb);
+        if (c.rolling_friction > 0)
+            add_rows(rolling_stiffness(c, rolling_radius), Row6{{0.0, 0.0, a.r, 0.0, 0.0, b ? -b->r : 0.0}}, sa, sb);
+        if (c.damping_ratio > 0) {
+            if (damping_sums.empty()) damping_sums.assign(sums.size(), 0.0);
+            const double cd = 2.0 * c.damping_ratio * std::sqrt(m_eff * c.kn);
+            add_rows(cd, normal, &damping_sums[a.rows], b ? &damping_sums[b->rows] : nullptr);
+        }
+    };
     for (const DiskPair& p : disk_pairs.pairs) {
         const DiskKin& A = disks.kin[p.i];
         const DiskKin& B = disks.kin[p.j];
-        const PairCoefficients& c = materials.pair(A.mat, B.mat);
-        double dx = B.x - A.x, dy = B.y - A.y;
-        const double d = std::sqrt(dx * dx + dy * dy);
-        if (d > 0) dx /= d, dy /= d; else dx = 1, dy = 0;
-        const Scales a = scales_of(disks, p.i), b = scales_of(disks, p.j);
-        // Disks: the lever arm is along n, so the normal row has no rotation entries.
-        const Row6 normal{{dx * a.tx, dy * a.ty, 0.0, -dx * b.tx, -dy * b.ty, 0.0}};
-        const Row6 shear{{-dy * a.tx, dx * a.ty, A.r * a.r, dy * b.tx, -dx * b.ty, B.r * b.r}};
-        add_rows(c.kn, normal, &sums[3 * p.i], &sums[3 * p.j]);
-        if (c.friction > 0) add_rows(c.ks, shear, &sums[3 * p.i], &sums[3 * p.j]);
-        if (c.rolling_friction > 0) {
-            const Row6 rolling{{0.0, 0.0, a.r, 0.0, 0.0, -b.r}};
-            add_rows(rolling_stiffness(c, A.r * B.r / (A.r + B.r)), rolling, &sums[3 * p.i], &sums[3 * p.j]);
-        }
-        if (c.damping_ratio > 0) {
-            if (damping_sums.empty()) damping_sums.assign(3 * n, 0.0);
-            const double cd = 2.0 * c.damping_ratio * std::sqrt(A.m * B.m / (A.m + B.m) * c.kn);
-            add_rows(cd, normal, &damping_sums[3 * p.i], &damping_sums[3 * p.j]);
-        }
+        Vec2 nrm{B.x - A.x, B.y - A.y};
+        const double d = norm(nrm);
+        nrm = d > 0 ? (1.0 / d) * nrm : Vec2{1.0, 0.0};
+        const Vec2 point = Vec2{A.x, A.y} + (A.r - 0.5 * (A.r + B.r - d)) * nrm;
+        const Body a = body_of(disks, clumps, p.i), b = body_of(disks, clumps, p.j);
+        add_contact(materials.pair(A.mat, B.mat), nrm, point, a, &b, A.r * B.r / (A.r + B.r),
+                    A.m * B.m / (A.m + B.m));
     }
     for (const WallPair& p : wall_pairs.pairs) {
         const DiskKin& D = disks.kin[p.disk];
         const Wall& w = walls[p.wall];
-        const PairCoefficients& c = materials.pair(D.mat, w.mat);
-        Vec2 nrm = closest_on_segment(w.a, w.b, {D.x, D.y}) - Vec2{D.x, D.y};
+        const Vec2 q = closest_on_segment(w.a, w.b, {D.x, D.y});
+        Vec2 nrm = q - Vec2{D.x, D.y};
         const double d = norm(nrm);
         nrm = d > 0 ? (1.0 / d) * nrm : Vec2{1.0, 0.0};
-        const Scales a = scales_of(disks, p.disk);
-        const Row6 normal{{nrm.x * a.tx, nrm.y * a.ty, 0.0, 0, 0, 0}};
-        const Row6 shear{{-nrm.y * a.tx, nrm.x * a.ty, D.r * a.r, 0, 0, 0}};
-        add_rows(c.kn, normal, &sums[3 * p.disk], nullptr);
-        if (c.friction > 0) add_rows(c.ks, shear, &sums[3 * p.disk], nullptr);
-        if (c.rolling_friction > 0)
-            add_rows(rolling_stiffness(c, D.r), Row6{{0.0, 0.0, a.r, 0.0, 0.0, 0.0}}, &sums[3 * p.disk], nullptr);
-        if (c.damping_ratio > 0) {
-            if (damping_sums.empty()) damping_sums.assign(3 * n, 0.0);
-            add_rows(2.0 * c.damping_ratio * std::sqrt(D.m * c.kn), normal, &damping_sums[3 * p.disk], nullptr);
-        }
+        add_contact(materials.pair(D.mat, w.mat), nrm, q, body_of(disks, clumps, p.disk), nullptr, D.r, D.m);
     }
     StepBound out;
     double omega2 = 0.0;
-    for (std::size_t k = 0; k < n; ++k) {
-        // Floor: every disk as if touching one twin, so an isolated disk still
-        // gets a step that will not carry it through the skin in one jump.
-        const double own = materials.pair(disks.kin[k].mat, disks.kin[k].mat).kn;
-        const double floor = 2.0 * own * disks.inv_mass[k];
-        const double row = std::max({sums[3 * k], sums[3 * k + 1], sums[3 * k + 2], floor});
+    // Floor: every body as if touching one twin, so an isolated body still
+    // gets a step that will not carry it through the skin in one jump.
+    auto consider = [&](std::size_t rows, double kn, double inv_mass, std::uint32_t id) {
+        const double row = std::max({sums[rows], sums[rows + 1], sums[rows + 2], 2.0 * kn * inv_mass});
         if (row > omega2) {
             omega2 = row;
-            out.limiting_body = disks.id[k];
+            out.limiting_body = id;
         }
+    };
+    for (std::size_t k = 0; k < n; ++k)
+        if (disks.clump[k] == kNoClump)
+            consider(3 * k, materials.pair(disks.kin[k].mat, disks.kin[k].mat).kn, disks.inv_mass[k], disks.id[k]);
+    for (std::size_t c = 0; c < clumps.size(); ++c) {
+        const DiskKin& member = disks.kin[clumps.member_row[clumps.first[c]]];
+        consider(3 * (n + c), materials.pair(member.mat, member.mat).kn, clumps.inv_mass[c], clumps.id[c]);
     }
     out.omega_max = std::sqrt(omega2);
     // A dashpot shrinks the stable step of the central-difference scheme (dashpot

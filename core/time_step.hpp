@@ -10,6 +10,7 @@
 
 #include <vector>
 
+#include "core/clumps.hpp"
 #include "core/contacts.hpp"
 #include "core/disks.hpp"
 #include "core/material.hpp"
@@ -23,7 +24,9 @@ struct StepBound {
     std::uint32_t limiting_body = 0;
 };
 
-StepBound critical_step(const DiskStore& disks, const std::vector<Wall>& walls, const MaterialTable& materials,
-                        const DiskPairs& disk_pairs, const WallPairs& wall_pairs);
+// For a clump, the rows are its centroid's: each member contact enters with
+// its arm r_c from the centroid, k_n (r_c x n)^2 + k_s (r_c x t)^2 + k_r.
+StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const std::vector<Wall>& walls,
+                        const MaterialTable& materials, const DiskPairs& disk_pairs, const WallPairs& wall_pairs);
 
 }  // namespace grainlab

@@ -20,6 +20,14 @@ struct DiskFrame {
     std::size_t size() const { return x.size(); }
 };
 
+// One entry per clump: its centroid, for glyphs oriented by `angle`.
+struct ClumpFrame {
+    std::vector<double> x, y, angle, radius;   // radius: the equal-area radius
+    std::vector<double> vx, vy, omega;
+    std::vector<std::int64_t> id;
+    std::size_t size() const { return x.size(); }
+};
+
 // One entry per wall segment.
 struct WallFrame {
     std::vector<double> x0, y0, x1, y1;

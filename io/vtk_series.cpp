@@ -34,7 +34,7 @@ using Values = std::vector<double>;
 using Ids = std::vector<std::int64_t>;
 
 // File name parts, in the order of the .pvd "part" numbers.
-constexpr std::array<const char*, 3> kParts = {"particles", "walls", "contacts"};
+constexpr std::array<const char*, 4> kParts = {"particles", "walls", "contacts", "clumps"};
 
 // ---- input checks -------------------------------------------------------
 
@@ -239,6 +239,19 @@ vtkSmartPointer<vtkPolyData> particles_data(const DiskFrame& d) {
     return data;
 }
 
+vtkSmartPointer<vtkPolyData> clumps_data(const ClumpFrame& c) {
+    auto data = vtkSmartPointer<vtkPolyData>::New();
+    data->SetPoints(points(c.x, c.y));
+    data->SetVerts(consecutive_cells(c.size(), 1));
+    vtkPointData* p = data->GetPointData();
+    p->AddArray(scalars("angle", c.angle));
+    p->AddArray(scalars("radius", c.radius));
+    p->AddArray(vectors("velocity", c.vx, c.vy));
+    p->AddArray(scalars("angular_velocity", c.omega));
+    p->AddArray(integers("id", c.id));
+    return data;
+}
+
 vtkSmartPointer<vtkPolyData> walls_data(const WallFrame& w) {
     auto data = vtkSmartPointer<vtkPolyData>::New();
     data->SetPoints(segment_points(w.x0, w.y0, w.x1, w.y1));
@@ -340,7 +353,8 @@ std::string VtkSeries::frame_file(const char* part, std::size_t index) const {
 }
 
 void VtkSeries::write(std::int64_t step, double time, const DiskFrame& disks,
-                      const WallFrame& walls, const ContactFrame& contacts) {
+                      const WallFrame& walls, const ContactFrame& contacts,
+                      const ClumpFrame* clumps) {
     if (!std::isfinite(time))
         throw std::invalid_argument("VtkSeries::write: time must be finite, got " + exact(time));
     validate(disks);
@@ -348,18 +362,21 @@ void VtkSeries::write(std::int64_t step, double time, const DiskFrame& disks,
     validate(contacts);
 
     const std::size_t index = times_.size();
-    const std::array<vtkSmartPointer<vtkPolyData>, 3> parts = {
-        particles_data(disks), walls_data(walls), contacts_data(contacts)};
+    std::vector<vtkSmartPointer<vtkPolyData>> parts = {particles_data(disks), walls_data(walls),
+                                                       contacts_data(contacts)};
+    if (clumps) parts.push_back(clumps_data(*clumps));
     for (std::size_t p = 0; p < parts.size(); ++p) {
         stamp(parts[p], step, time);
         write_polydata(parts[p], directory_ / frame_file(kParts[p], index));
     }
 
     times_.push_back(time);
+    has_clumps_.push_back(clumps != nullptr);
     try {
         write_collection();
     } catch (...) {
         times_.pop_back();  // the frame is not listed, so it does not count
+        has_clumps_.pop_back();
         throw;
     }
 }
@@ -370,7 +387,7 @@ void VtkSeries::write_collection() const {
         "<VTKFile type=\"Collection\" version=\"0.1\">\n"
         "  <Collection>\n";
     for (std::size_t i = 0; i < times_.size(); ++i) {
-        for (std::size_t p = 0; p < kParts.size(); ++p) {
+        for (std::size_t p = 0; p < (has_clumps_[i] ? 4u : 3u); ++p) {
             text += "    <DataSet timestep=\"" + exact(times_[i]) + "\" group=\"\" part=\"" +
                     std::to_string(p) + "\" file=\"" + xml_escape(frame_file(kParts[p], i)) +
                     "\"/>\n";

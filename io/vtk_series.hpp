@@ -35,8 +35,11 @@ public:
     // a frame differ in length, std::runtime_error naming the file if any
     // write fails; the frame then does not count and the next write reuses
     // its index.
+    // `clumps` (optional) adds D/B_clumps_<k>.vtp, part 3: a vertex per clump
+    // centroid with point data angle, radius, velocity, angular_velocity, id.
     void write(std::int64_t step, double time, const DiskFrame& disks,
-               const WallFrame& walls, const ContactFrame& contacts);
+               const WallFrame& walls, const ContactFrame& contacts,
+               const ClumpFrame* clumps = nullptr);
 
     std::size_t frames() const { return times_.size(); }
     const std::filesystem::path& directory() const { return directory_; }
@@ -49,6 +52,7 @@ private:
     std::filesystem::path directory_;
     std::string base_;
     std::vector<double> times_;  // one per frame written
+    std::vector<bool> has_clumps_;  // per frame: was part 3 written
 };
 
 }  // namespace grainlab::io

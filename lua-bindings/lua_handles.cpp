@@ -217,6 +217,106 @@ int wall_tostring(lua_State* L) {
     return 1;
 }
 
+const ClumpStore& clump_view(lua_State* L, const char* where, std::size_t& index) {
+    Handle& h = check_handle(L, 1, kClumpType, where);
+    index = h.session->scene.clump_index(h.id);
+    return h.session->scene.clumps();
+}
+
+int clump_id(lua_State* L) {
+    lua_pushinteger(L, check_handle(L, 1, kClumpType, "clump:id").id);
+    return 1;
+}
+
+int clump_position(lua_State* L) {
+    std::size_t k = 0;
+    const ClumpStore& c = clump_view(L, "clump:position", k);
+    lua_pushnumber(L, c.pos[k].x);
+    lua_pushnumber(L, c.pos[k].y);
+    return 2;
+}
+
+int clump_velocity(lua_State* L) {
+    std::size_t k = 0;
+    const ClumpStore& c = clump_view(L, "clump:velocity", k);
+    lua_pushnumber(L, c.vel[k].x);
+    lua_pushnumber(L, c.vel[k].y);
+    return 2;
+}
+
+int clump_omega(lua_State* L) {
+    std::size_t k = 0;
+    lua_pushnumber(L, clump_view(L, "clump:omega", k).w[k]);
+    return 1;
+}
+
+int clump_angle(lua_State* L) {
+    std::size_t k = 0;
+    lua_pushnumber(L, clump_view(L, "clump:angle", k).angle[k]);
+    return 1;
+}
+
+int clump_mass(lua_State* L) {
+    std::size_t k = 0;
+    lua_pushnumber(L, clump_view(L, "clump:mass", k).mass[k]);
+    return 1;
+}
+
+int clump_inertia(lua_State* L) {
+    std::size_t k = 0;
+    lua_pushnumber(L, clump_view(L, "clump:inertia", k).inertia[k]);
+    return 1;
+}
+
+int clump_members(lua_State* L) {
+    std::size_t k = 0;
+    const ClumpStore& c = clump_view(L, "clump:members", k);
+    lua_pushinteger(L, lua_Integer(c.first[k + 1] - c.first[k]));
+    return 1;
+}
+
+// clump:set_velocity(vx, vy [, omega])
+int clump_set_velocity(lua_State* L) {
+    const double vx = finite_arg(L, 2, "clump:set_velocity", "vx");
+    const double vy = finite_arg(L, 3, "clump:set_velocity", "vy");
+    Handle& h = check_handle(L, 1, kClumpType, "clump:set_velocity");
+    const std::size_t k = h.session->scene.clump_index(h.id);
+    const double w = lua_isnoneornil(L, 4) ? h.session->scene.clumps().w[k] : finite_arg(L, 4, "clump:set_velocity", "omega");
+    h.session->scene.set_clump_velocity(h.id, {vx, vy}, w);
+    return 0;
+}
+
+int clump_apply(lua_State* L) {
+    Options o(L, 2, "clump:apply");
+    const Vec2 f{o.number("fx", 0.0), o.number("fy", 0.0)};
+    const double t = o.number("torque", 0.0);
+    o.done();
+    Handle& h = check_handle(L, 1, kClumpType, "clump:apply");
+    h.session->scene.set_applied_load(h.id, f, t);
+    return 0;
+}
+
+int clump_tostring(lua_State* L) {
+    Handle& h = check_handle(L, 1, kClumpType, "clump");
+    lua_pushfstring(L, "grainlab.Clump(%d)", int(h.id));
+    return 1;
+}
+
+int template_properties(lua_State* L) {
+    Handle& h = check_handle(L, 1, kTemplateType, "template:properties");
+    const ClumpTemplate& t = h.session->scene.clump_templates().at(h.id);
+    lua_createtable(L, 0, 4);
+    lua_pushnumber(L, t.area);
+    lua_setfield(L, -2, "area");
+    lua_pushnumber(L, t.polar_moment);
+    lua_setfield(L, -2, "polar_moment");
+    lua_pushnumber(L, t.equal_area_radius);
+    lua_setfield(L, -2, "equal_area_radius");
+    lua_pushinteger(L, lua_Integer(t.members.size()));
+    lua_setfield(L, -2, "members");
+    return 1;
+}
+
 int material_id(lua_State* L) {
     lua_pushinteger(L, check_handle(L, 1, kMaterialType, "material:id").id);
     return 1;
@@ -261,6 +361,21 @@ void register_handles(lua_State* L) {
     add_tostring(L, kWallType, guarded<wall_tostring>);
     const luaL_Reg material_methods[] = {{"id", guarded<material_id>}, {nullptr, nullptr}};
     new_metatable(L, kMaterialType, material_methods);
+    const luaL_Reg clump_methods[] = {{"id", guarded<clump_id>},
+                                      {"position", guarded<clump_position>},
+                                      {"velocity", guarded<clump_velocity>},
+                                      {"omega", guarded<clump_omega>},
+                                      {"angle", guarded<clump_angle>},
+                                      {"mass", guarded<clump_mass>},
+                                      {"inertia", guarded<clump_inertia>},
+                                      {"members", guarded<clump_members>},
+                                      {"set_velocity", guarded<clump_set_velocity>},
+                                      {"apply", guarded<clump_apply>},
+                                      {nullptr, nullptr}};
+    new_metatable(L, kClumpType, clump_methods);
+    add_tostring(L, kClumpType, guarded<clump_tostring>);
+    const luaL_Reg template_methods[] = {{"properties", guarded<template_properties>}, {nullptr, nullptr}};
+    new_metatable(L, kTemplateType, template_methods);
 }
 
 }  // namespace grainlab::lua

@@ -114,6 +114,79 @@ int scene_wall(lua_State* L) {
     return 1;
 }
 
+// scene:clump_template{members = {{x =, y =, radius =}, ...}, name =} or
+// scene:clump_template{delta = 1.10}: a binary clump of equal-area radius 1.
+int scene_clump_template(lua_State* L) {
+    Session& s = self(L, "scene:clump_template");
+    Options o(L, 2, "scene:clump_template");
+    ClumpTemplate t;
+    if (o.has("delta")) {
+        t = binary_clump_template(o.number("delta"));
+    } else {
+        if (o.push("members") != LUA_TTABLE) raise(L, "scene:clump_template: give members = {{x =, y =, radius =}, ...} or delta =");
+        std::vector<MemberDisk> members;
+        const lua_Integer n = luaL_len(L, -1);
+        for (lua_Integer k = 1; k <= n; ++k) {
+            lua_rawgeti(L, -1, k);
+            Options m(L, -1, "scene:clump_template: member " + std::to_string(k));
+            members.push_back({{m.number("x"), m.number("y")}, m.number("radius")});
+            m.done();
+            lua_pop(L, 1);
+        }
+        lua_pop(L, 1);
+        t = make_clump_template(std::move(members));
+    }
+    t.name = o.string("name", t.name);
+    o.done();
+    push_handle(L, 1, kTemplateType, s.scene.add_clump_template(std::move(t)));
+    return 1;
+}
+
+std::uint32_t template_arg(lua_State* L, Options& o, Session& s) {
+    o.push("template");
+    Handle& h = check_handle(L, -1, kTemplateType, (o.where() + ": template").c_str());
+    if (h.session != &s) raise(L, o.where() + ": template belongs to another scene");
+    lua_pop(L, 1);
+    return h.id;
+}
+
+// scene:clump{template =, x =, y =, radius = (equal-area R2), angle = 0, vx, vy, omega, material, fix}
+int scene_clump(lua_State* L) {
+    Session& s = self(L, "scene:clump");
+    Options o(L, 2, "scene:clump");
+    ClumpDef d;
+    d.tmpl = template_arg(L, o, s);
+    d.x = o.number("x");
+    d.y = o.number("y");
+    d.radius = o.number("radius");
+    d.angle = o.number("angle", 0.0);
+    d.vx = o.number("vx", 0.0);
+    d.vy = o.number("vy", 0.0);
+    d.omega = o.number("omega", 0.0);
+    d.material = material_arg(L, o, s);
+    if (o.push("fix") != LUA_TNIL) {
+        Options f(L, -1, "scene:clump: fix");
+        d.fixity = (f.boolean("x", false) ? kFixX : 0u) | (f.boolean("y", false) ? kFixY : 0u) |
+                   (f.boolean("rotation", false) ? kFixRotation : 0u);
+        f.done();
+    }
+    lua_pop(L, 1);
+    o.done();
+    push_handle(L, 1, kClumpType, s.scene.add_clump(d));
+    return 1;
+}
+
+int scene_clumps(lua_State* L) {
+    Session& s = self(L, "scene:clumps");
+    const auto& ids = s.scene.clumps().id;
+    lua_createtable(L, int(ids.size()), 0);
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+        push_handle(L, 1, kClumpType, ids[k]);
+        lua_rawseti(L, -2, lua_Integer(k + 1));
+    }
+    return 1;
+}
+
 // scene:box{xmin=, ymin=, xmax=, ymax=, material=} -> {left=, right=, bottom=, top=}
 int scene_box(lua_State* L) {
     Session& s = self(L, "scene:box");
@@ -171,6 +244,7 @@ int scene_fill(lua_State* L) {
     lua_pop(L, 1);
     f.seed = std::uint64_t(o.integer("seed", 1));
     f.material = material_arg(L, o, s);
+    if (o.has("template")) f.clump_template = template_arg(L, o, s);
     o.done();
     const auto ids = fill_disks(s.scene, f);
     lua_pushinteger(L, lua_Integer(ids.size()));
@@ -279,6 +353,10 @@ int scene_history(lua_State* L) {
 int scene_body(lua_State* L) {
     Session& s = self(L, "scene:body");
     const lua_Integer id = luaL_checkinteger(L, 2);
+    if (id >= 0 && s.scene.has_clump(std::uint32_t(id))) {
+        push_handle(L, 1, kClumpType, std::uint32_t(id));
+        return 1;
+    }
     if (id < 0 || !s.scene.has_disk(std::uint32_t(id))) {
         (void)s.scene.disk_row(std::uint32_t(id < 0 ? ~0u : id));   // raises with the reason
     }
@@ -286,10 +364,13 @@ int scene_body(lua_State* L) {
     return 1;
 }
 
+// Free disks only (clumps: scene:clumps()).
 int scene_bodies(lua_State* L) {
     Session& s = self(L, "scene:bodies");
-    const auto& ids = s.scene.disks().id;
-    std::vector<std::uint32_t> sorted(ids.begin(), ids.end());
+    const DiskStore& d = s.scene.disks();
+    std::vector<std::uint32_t> sorted;
+    for (std::size_t k = 0; k < d.size(); ++k)
+        if (d.clump[k] == kNoClump) sorted.push_back(d.id[k]);
     std::sort(sorted.begin(), sorted.end());
     lua_createtable(L, int(sorted.size()), 0);
     for (std::size_t k = 0; k < sorted.size(); ++k) {
@@ -299,8 +380,9 @@ int scene_bodies(lua_State* L) {
     return 1;
 }
 
+// Bodies: free disks and clumps.
 int scene_count(lua_State* L) {
-    lua_pushinteger(L, lua_Integer(self(L, "scene:count").scene.disks().size()));
+    lua_pushinteger(L, lua_Integer(self(L, "scene:count").scene.body_count()));
     return 1;
 }
 
@@ -419,6 +501,9 @@ void register_scene(lua_State* L) {
                                 {"disk", guarded<scene_disk>},
                                 {"wall", guarded<scene_wall>},
                                 {"box", guarded<scene_box>},
+                                {"clump_template", guarded<scene_clump_template>},
+                                {"clump", guarded<scene_clump>},
+                                {"clumps", guarded<scene_clumps>},
                                 {"fill", guarded<scene_fill>},
                                 {"step", guarded<scene_step>},
                                 {"run", guarded<scene_run>},

@@ -15,6 +15,8 @@ inline constexpr const char* kSceneType = "grainlab.Scene";
 inline constexpr const char* kDiskType = "grainlab.Disk";
 inline constexpr const char* kWallType = "grainlab.Wall";
 inline constexpr const char* kMaterialType = "grainlab.Material";
+inline constexpr const char* kClumpType = "grainlab.Clump";
+inline constexpr const char* kTemplateType = "grainlab.ClumpTemplate";
 
 struct SceneBox {
     Session* session;

@@ -11,8 +11,9 @@ VtkObserver::VtkObserver(std::uint64_t every, const std::string& dir, const std:
     : Observer(every), series_(dir, name) {}
 
 void VtkObserver::observe(lua_State*, Session& s) {
+    const io::ClumpFrame clumps = clump_frame(s.scene);
     series_.write(static_cast<std::int64_t>(s.scene.steps()), s.scene.time(), disk_frame(s.scene),
-                  wall_frame(s.scene), contact_frame(s.scene));
+                  wall_frame(s.scene), contact_frame(s.scene), clumps.size() ? &clumps : nullptr);
 }
 
 std::vector<HistoryColumn> builtin_columns(const Scene& scene) {
@@ -25,7 +26,7 @@ std::vector<HistoryColumn> builtin_columns(const Scene& scene) {
     add("kinetic", [](const RowContext& r) { return kinetic_energy(r.scene); });
     add("contacts", [](const RowContext& r) { return double(r.disk_disk + r.disk_wall); });
     add("coordination", [](const RowContext& r) {
-        const std::size_t n = r.scene.disks().size();
+        const std::size_t n = r.scene.body_count();
         return n ? double(2 * r.disk_disk + r.disk_wall) / double(n) : 0.0;
     });
     if (scene.settings().track_energy) {

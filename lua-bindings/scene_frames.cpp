@@ -19,7 +19,7 @@ io::DiskFrame disk_frame(const Scene& scene) {
         f.ux.push_back(q.x - d.origin[k].x);
         f.uy.push_back(q.y - d.origin[k].y);
         f.id.push_back(d.id[k]);
-        f.clump.push_back(-1);
+        f.clump.push_back(d.clump[k] == kNoClump ? -1 : std::int64_t(d.id[k]));
     }
     return f;
 }
@@ -35,6 +35,22 @@ io::WallFrame wall_frame(const Scene& scene) {
         f.fy.push_back(w.force.y);
         f.moment.push_back(w.moment);
         f.id.push_back(w.id);
+    }
+    return f;
+}
+
+io::ClumpFrame clump_frame(const Scene& scene) {
+    const ClumpStore& c = scene.clumps();
+    io::ClumpFrame f;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        f.x.push_back(c.pos[k].x);
+        f.y.push_back(c.pos[k].y);
+        f.angle.push_back(c.angle[k]);
+        f.radius.push_back(c.scale[k] * scene.clump_templates()[c.tmpl[k]].equal_area_radius);
+        f.vx.push_back(c.vel[k].x);
+        f.vy.push_back(c.vel[k].y);
+        f.omega.push_back(c.w[k]);
+        f.id.push_back(c.id[k]);
     }
     return f;
 }

@@ -9,5 +9,6 @@ namespace grainlab::lua {
 io::DiskFrame disk_frame(const Scene& scene);
 io::WallFrame wall_frame(const Scene& scene);
 io::ContactFrame contact_frame(const Scene& scene);
+io::ClumpFrame clump_frame(const Scene& scene);
 
 }  // namespace grainlab::lua
