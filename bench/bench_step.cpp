@@ -12,7 +12,7 @@ namespace {
 using grainlab::bench::Packing;
 using grainlab::bench::PackingSpec;
 
-enum class Law { frictionless, frictional, rolling };
+enum class Law { frictionless, frictional, rolling, clumps };
 
 // Packings are costly to make: build each once per process.
 Packing& packing(std::size_t count, Law law) {
@@ -23,6 +23,7 @@ Packing& packing(std::size_t count, Law law) {
         PackingSpec spec;
         spec.count = count;
         spec.friction = law == Law::frictionless ? 0.0 : 0.5;
+        if (law == Law::clumps) spec.clump_delta = 1.10;
         if (law == Law::rolling) {
             spec.rolling_friction = 0.14;   // delta = 1.10
             spec.rolling_stiffness = 500.0;
@@ -46,10 +47,12 @@ void run(benchmark::State& state, Law law) {
         s.step(steps_per_iteration);
         steps += steps_per_iteration;
     }
-    const double particle_steps = double(steps) * double(s.disks().size());
+    // Per body (disk or clump); per member disk as well for clumps.
+    const double particle_steps = double(steps) * double(s.body_count());
+    state.counters["disks_per_body"] = double(s.disks().size()) / double(s.body_count());
     state.counters["ns_per_particle_step"] =
         benchmark::Counter(particle_steps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-    state.counters["contacts_per_disk"] = double(s.contact_count()) / double(s.disks().size());
+    state.counters["contacts_per_body"] = double(s.contact_count()) / double(s.body_count());
     state.counters["pairs_per_disk"] = double(s.disk_pairs().size()) / double(s.disks().size());
     const grainlab::StageTimes& t1 = s.stage_times();
     const double total = (t1.broad_phase - t0.broad_phase) + (t1.contacts - t0.contacts) +
@@ -62,11 +65,13 @@ void run(benchmark::State& state, Law law) {
 void frictionless(benchmark::State& state) { run(state, Law::frictionless); }
 void frictional(benchmark::State& state) { run(state, Law::frictional); }
 void rolling(benchmark::State& state) { run(state, Law::rolling); }
+void clumps(benchmark::State& state) { run(state, Law::clumps); }
 
 }  // namespace
 
 BENCHMARK(frictionless)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(rolling)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(clumps)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(frictional)->Arg(5792)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 BENCHMARK_MAIN();

@@ -43,6 +43,7 @@ Packing make_dense_packing(const PackingSpec& spec) {
     f.rmax = kStart * kRmax;
     f.seed = spec.seed;
     f.material = mat;
+    if (spec.clump_delta > 0) f.clump_template = s.add_clump_template(binary_clump_template(spec.clump_delta));
     fill_disks(s, f);
     // Grow to full size in small increments, relaxing in between.
     const int increments = 40;

@@ -17,6 +17,7 @@ struct PackingSpec {
     double rolling_stiffness = 0.0;
     double local_damping = 0.7;
     std::uint64_t seed = 1;
+    double clump_delta = 0.0;         // > 0: binary clumps of this spacing instead of disks
 };
 
 struct Packing {

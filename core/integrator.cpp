@@ -141,7 +141,8 @@ struct ClumpLeapfrog {
             advance<I>(c.pos[k].x, c.pos[k].y, c.vel[k].x, c.vel[k].y, c.w[k], c.angle[k], f, applied, c.mass[k],
                        c.inv_mass[k], c.inertia[k], c.inv_inertia[k], c.fixity[k], a, sums);
             // Place the members: x = X + R(angle) offset, v = V + w x (x - X).
-            const double cs = std::cos(c.angle[k]), sn = std::sin(c.angle[k]);
+            c.rot[k] = turned(c.rot[k], c.w[k] * a.dt);
+            const double cs = c.rot[k].x, sn = c.rot[k].y;
             for (std::uint32_t m = c.first[k]; m < c.first[k + 1]; ++m) {
                 const std::uint32_t row = c.member_row[m];
                 const Vec2 arm = rotate(c.member_offset[m], cs, sn);

@@ -106,6 +106,7 @@ std::uint32_t Scene::add_clump(const ClumpDef& def) {
     cs.pos.push_back({def.x, def.y});
     cs.vel.push_back({def.vx, def.vy});
     cs.angle.push_back(def.angle);
+    cs.rot.push_back({std::cos(def.angle), std::sin(def.angle)});
     cs.w.push_back(def.omega);
     cs.mass.push_back(mass);
     cs.inertia.push_back(inertia);
@@ -135,9 +136,8 @@ std::uint32_t Scene::add_clump(const ClumpDef& def) {
 
 void Scene::place_members(std::size_t c) {
     ClumpStore& cs = clumps_;
-    const double co = std::cos(cs.angle[c]), sn = std::sin(cs.angle[c]);
     for (std::uint32_t m = cs.first[c]; m < cs.first[c + 1]; ++m) {
-        const Vec2 arm = rotate(cs.member_offset[m], co, sn);
+        const Vec2 arm = rotate(cs.member_offset[m], cs.rot[c].x, cs.rot[c].y);
         DiskKin& d = disks_.kin[cs.member_row[m]];
         d.x = cs.pos[c].x + arm.x;
         d.y = cs.pos[c].y + arm.y;
@@ -227,9 +227,28 @@ Wall& Scene::wall(std::uint32_t id) { return walls_[wall_index(id)]; }
 
 void Scene::scale_radii(double factor) {
     require(std::isfinite(factor) && factor > 0, "scene:scale_radii", "factor", "> 0", factor);
-    require(clumps_.size() == 0, "scene:scale_radii", "scene", "without clumps (not supported yet)",
-            clumps_.size());
+    for (std::size_t c = 0; c < clumps_.size(); ++c) {
+        // A clump grows about its centroid: offsets and radii by f, mass by f^2, inertia by f^4.
+        clumps_.scale[c] *= factor;
+        const ClumpTemplate& t = templates_[clumps_.tmpl[c]];
+        const double density = materials_.materials[disks_.kin[clumps_.member_row[clumps_.first[c]]].mat].density;
+        const double s = clumps_.scale[c];
+        clumps_.mass[c] = density * t.area * s * s;
+        clumps_.inertia[c] = density * t.polar_moment * s * s * s * s;
+        clumps_.inv_mass[c] = 1.0 / clumps_.mass[c];
+        clumps_.inv_inertia[c] = 1.0 / clumps_.inertia[c];
+        for (std::uint32_t m = clumps_.first[c]; m < clumps_.first[c + 1]; ++m) {
+            clumps_.member_offset[m] = factor * clumps_.member_offset[m];
+            DiskKin& d = disks_.kin[clumps_.member_row[m]];
+            d.r *= factor;
+            d.m = clumps_.mass[c];
+            disks_.inv_mass[clumps_.member_row[m]] = clumps_.inv_mass[c];
+            disks_.inv_inertia[clumps_.member_row[m]] = clumps_.inv_inertia[c];
+        }
+        place_members(c);
+    }
     for (std::size_t k = 0; k < disks_.size(); ++k) {
+        if (disks_.clump[k] != kNoClump) continue;
         DiskKin& d = disks_.kin[k];
         d.r *= factor;
         d.m = materials_.materials[d.mat].density * M_PI * d.r * d.r;

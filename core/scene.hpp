@@ -113,8 +113,9 @@ public:
     Wall& wall(std::uint32_t id);                    // velocity and omega may be set
     const MaterialTable& materials() const { return materials_; }
     const SceneSettings& settings() const { return settings_; }
-    // Multiply every disk's radius by `factor`, with mass and inertia to match
-    // (radius expansion). Contact state is kept.
+    // Multiply every disk's and clump's size by `factor`, with mass and inertia
+    // to match (radius expansion; clumps grow about their centroids). Contact
+    // state is kept.
     void scale_radii(double factor);
     // Replace material `index` (e.g. switch friction off to relax a sample).
     void set_material(std::uint32_t index, const Material& m);
