@@ -14,6 +14,7 @@ add_executable(test_core
   test_fill.cpp
   test_invariance.cpp
   test_momentum.cpp
+  test_rolling.cpp
   test_time_step.cpp
   test_validation.cpp
   test_wall_contact.cpp
