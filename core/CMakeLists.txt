@@ -12,6 +12,7 @@ add_library(grainlab_core STATIC
   rolling_equivalence.cpp
   measure.cpp
   scene.cpp
+  servo.cpp
   state_hash.cpp
   stepper.cpp
   time_step.cpp

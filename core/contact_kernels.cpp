@@ -193,6 +193,8 @@ struct WallContact {
             load[pairs[k].disk].fy += fy;
             W.force.x -= fx;
             W.force.y -= fy;
+            ++W.contacts;
+            W.contact_stiffness += c.kn;
             W.moment -= cross(cp - W.pivot, {fx, fy});
         }
         if constexpr (has(E, kTrackEnergy)) {

@@ -1,5 +1,7 @@
 #include "core/measure.hpp"
 
+#include <algorithm>
+
 namespace grainlab {
 
 double kinetic_energy(const Scene& scene) {
@@ -27,6 +29,73 @@ double coordination_number(const Scene& scene) {
     if (n == 0) return 0.0;
     const ContactCounts c = contact_counts(scene);
     return double(2 * c.disk_disk + c.disk_wall) / double(n);
+}
+
+Vec2 body_centroid(const Scene& scene, std::uint32_t id) {
+    if (scene.has_clump(id)) return scene.clumps().pos[scene.clump_index(id)];
+    const DiskKin& d = scene.disks().kin[scene.disk_row(id)];
+    return {d.x, d.y};
+}
+
+namespace {
+
+// The force a contact exerts on its first body: -fn n + fs t, t = perp(n).
+Vec2 force_on_first(const ContactInfo& c) { return (-c.fn) * c.normal + c.fs * perp(c.normal); }
+
+}  // namespace
+
+StressTensor contact_stress(const Scene& scene, double area) {
+    StressTensor s;
+    auto add = [&s](Vec2 f, Vec2 arm) {
+        s.xx -= f.x * arm.x;
+        s.xy -= f.x * arm.y;
+        s.yx -= f.y * arm.x;
+        s.yy -= f.y * arm.y;
+    };
+    for (const ContactInfo& c : scene.contacts()) {
+        const Vec2 f = force_on_first(c);
+        add(f, c.point - body_centroid(scene, c.body_a));
+        if (c.body_b >= 0) add(-1.0 * f, c.point - body_centroid(scene, std::uint32_t(c.body_b)));
+    }
+    const double inv = 1.0 / area;
+    s.xx *= inv, s.xy *= inv, s.yx *= inv, s.yy *= inv;
+    return s;
+}
+
+double unbalanced_force_ratio(const Scene& scene) {
+    const std::vector<ContactInfo> contacts = scene.contacts();
+    if (contacts.empty()) return 0.0;
+    // Net force per body id.
+    std::size_t max_id = 0;
+    for (std::uint32_t id : scene.disks().id) max_id = std::max<std::size_t>(max_id, id);
+    std::vector<Vec2> net(max_id + 1);
+    std::vector<char> is_body(max_id + 1, 0);
+    const Vec2 g = scene.settings().gravity;
+    const DiskStore& d = scene.disks();
+    for (std::size_t k = 0; k < d.size(); ++k) {
+        if (d.clump[k] != kNoClump) continue;
+        is_body[d.id[k]] = 1;
+        net[d.id[k]] = d.kin[k].m * g;
+        if (!d.applied.empty()) net[d.id[k]] = net[d.id[k]] + Vec2{d.applied[k].fx, d.applied[k].fy};
+    }
+    const ClumpStore& c = scene.clumps();
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        is_body[c.id[k]] = 1;
+        net[c.id[k]] = c.mass[k] * g;
+        if (!c.applied.empty()) net[c.id[k]] = net[c.id[k]] + Vec2{c.applied[k].fx, c.applied[k].fy};
+    }
+    double contact_sum = 0.0;
+    for (const ContactInfo& info : contacts) {
+        const Vec2 f = force_on_first(info);
+        contact_sum += norm(f);
+        net[info.body_a] = net[info.body_a] + f;
+        if (info.body_b >= 0) net[std::size_t(info.body_b)] = net[std::size_t(info.body_b)] - f;
+    }
+    double net_sum = 0.0;
+    std::size_t bodies = 0;
+    for (std::size_t id = 0; id < net.size(); ++id)
+        if (is_body[id]) net_sum += norm(net[id]), ++bodies;
+    return (net_sum / double(bodies)) / (contact_sum / double(contacts.size()));
 }
 
 }  // namespace grainlab

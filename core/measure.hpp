@@ -17,4 +17,22 @@ ContactCounts contact_counts(const Scene& scene);
 // (a clump touching another through two member pairs counts two).
 double coordination_number(const Scene& scene);
 
+// Average stress over area A from the contacts (Love-Weber), compression
+// positive: sigma = -(1/A) sum over bodies and their contacts f (x) (x_c - x_body),
+// with x_body the body's centroid (a clump's, for its members). For a
+// disk-disk contact this is f (x) l with l the branch vector between centroids.
+struct StressTensor {
+    double xx = 0, xy = 0, yx = 0, yy = 0;
+    double mean() const { return 0.5 * (xx + yy); }
+};
+StressTensor contact_stress(const Scene& scene, double area);
+
+// Mean magnitude of the net force on a body (contacts + gravity + applied
+// loads, elastic contact forces) over the mean magnitude of a contact force:
+// a quasi-static packing has a small ratio.
+double unbalanced_force_ratio(const Scene& scene);
+
+// Centroid of a body (a free disk's centre or a clump's centroid) by id.
+Vec2 body_centroid(const Scene& scene, std::uint32_t id);
+
 }  // namespace grainlab

@@ -74,6 +74,35 @@ void Scene::remove_disk(std::uint32_t id) {
     dirty_ = true;
 }
 
+std::uint32_t Scene::add_servo(const ServoDef& def) {
+    const char* where = "servo";
+    require(!def.walls.empty(), where, "walls", "at least one wall", 0);
+    require(std::isfinite(def.target), where, "stress", "finite", def.target);
+    require(def.alpha > 0 && def.alpha < 2, where, "alpha", "in (0, 2) (alpha >= 2 diverges)", def.alpha);
+    require(def.max_speed > 0 && std::isfinite(def.max_speed), where, "max_speed", "> 0", def.max_speed);
+    require(def.tolerance > 0, where, "tolerance", "> 0", def.tolerance);
+    Servo s;
+    s.def = def;
+    for (std::uint32_t id : def.walls) s.wall_index.push_back(wall_index(id));
+    if (def.span) s.span_index = std::make_pair(wall_index(def.span->first), wall_index(def.span->second));
+    servos_.push_back(std::move(s));
+    return static_cast<std::uint32_t>(servos_.size() - 1);
+}
+
+Servo& Scene::servo(std::uint32_t index) {
+    require(index < servos_.size(), "servo", "index", "an existing servo", index);
+    return servos_[index];
+}
+
+double Scene::solid_area() const {
+    double a = 0.0;
+    for (std::size_t k = 0; k < disks_.size(); ++k)
+        if (disks_.clump[k] == kNoClump) a += M_PI * disks_.kin[k].r * disks_.kin[k].r;
+    for (std::size_t c = 0; c < clumps_.size(); ++c)
+        a += templates_[clumps_.tmpl[c]].area * clumps_.scale[c] * clumps_.scale[c];
+    return a;
+}
+
 std::uint32_t Scene::add_clump_template(ClumpTemplate t) {
     require(!t.members.empty() && t.area > 0, "clump template", "members", "at least one disk", t.members.size());
     templates_.push_back(std::move(t));

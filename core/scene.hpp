@@ -16,6 +16,7 @@
 #include "core/disks.hpp"
 #include "core/energy.hpp"
 #include "core/material.hpp"
+#include "core/servo.hpp"
 #include "core/time_step.hpp"
 #include "core/wall.hpp"
 
@@ -82,6 +83,11 @@ public:
     std::uint32_t add_clump_template(ClumpTemplate t);
     std::uint32_t add_clump(const ClumpDef& def);   // a body id, in the same id space as disks
     void remove_disk(std::uint32_t id);
+    std::uint32_t add_servo(const ServoDef& def);   // an index
+    Servo& servo(std::uint32_t index);
+    const std::vector<Servo>& servos() const { return servos_; }
+    // Sum of the areas of all bodies (a clump's is its union's): the solid area for porosity.
+    double solid_area() const;
 
     // --- stepping ---
     void step(std::uint64_t n = 1);
@@ -150,6 +156,7 @@ private:
     std::vector<std::size_t> row_of_id_;   // disk row, or clump index for a clump id; kNoRow once removed
     std::vector<bool> id_is_clump_;
     std::vector<ClumpTemplate> templates_;
+    std::vector<Servo> servos_;
     ClumpStore clumps_;
     std::size_t free_disks_ = 0;           // rows [0, free_disks_) once partitioned by a rebuild
     bool partitioned_ = true;

@@ -1,7 +1,8 @@
 // The step pipeline, in its fixed order:
 //   contact laws (disk-disk, disk-wall; loads onto disks and walls)
 //   -> integration (leapfrog, with the scene's damping and gravity)
-//   -> wall kinematics -> energy ledger -> pair-list check (rebuild, time step).
+//   -> servos (wall velocities from the measured stresses) -> wall kinematics
+//   -> energy ledger -> pair-list check (rebuild, time step).
 // Kernels are picked once per call of step() for the scene's effect set.
 #include <algorithm>
 #include <chrono>
@@ -115,7 +116,7 @@ void Scene::step(std::uint64_t n) {
     for (std::uint64_t s = 0; s < n; ++s) {
         auto t = Clock::now();
         EnergyStep e;
-        for (Wall& w : walls_) w.force = {}, w.moment = 0.0;
+        for (Wall& w : walls_) w.force = {}, w.moment = 0.0, w.contacts = 0, w.contact_stiffness = 0.0;
         const ContactArgs base{disks_.kin.data(), disks_.load.data(), materials_.pairs.data(),
                                static_cast<unsigned>(materials_.size()), dt_, &e};
         disk_kernel(DiskContactArgs{base, &disk_pairs_});
@@ -127,6 +128,7 @@ void Scene::step(std::uint64_t n) {
         double max_d2 = integrate_disks(args);
         if (integrate_clumps) max_d2 = std::max(max_d2, integrate_clumps(args));
         times_.integrate += seconds_since(t);
+        if (!servos_.empty()) apply_servos(servos_, walls_, dt_);
         advance_walls(e);
         times_.walls += seconds_since(t);
 

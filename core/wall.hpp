@@ -19,6 +19,10 @@ struct Wall {
     // Load from the bodies during the last step: force, and moment about the pivot.
     Vec2 force;
     double moment = 0.0;
+    // Contacts on the wall during the last step and the sum of their normal
+    // stiffnesses: what a servo's gain needs.
+    std::uint32_t contacts = 0;
+    double contact_stiffness = 0.0;
     // End points at the last pair-list build, to know when to rebuild.
     Vec2 a_ref, b_ref;
 
@@ -28,6 +32,8 @@ struct Wall {
     // Advance by dt: translate, then turn about the (moved) pivot.
     void advance(double dt);
     double length() const { return norm(b - a); }
+    // Unit normal on the wall's left side (inside, for a counter-clockwise box).
+    Vec2 inward_normal() const { return (1.0 / length()) * perp(b - a); }
 };
 
 // Closest point of segment [a, b] to p.

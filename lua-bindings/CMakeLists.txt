@@ -14,7 +14,8 @@ add_library(grainlab_lua STATIC
   scene_frames.cpp
 )
 target_link_libraries(grainlab_lua PUBLIC grainlab_core grainlab_io PkgConfig::LUA PRIVATE grainlab_warnings)
-target_compile_definitions(grainlab_lua PRIVATE GRAINLAB_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(grainlab_lua PRIVATE GRAINLAB_VERSION="${PROJECT_VERSION}"
+                                                GRAINLAB_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 
 add_executable(grainlab main.cpp)
 target_link_libraries(grainlab PRIVATE grainlab_lua grainlab_warnings)

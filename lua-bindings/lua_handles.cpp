@@ -317,6 +317,85 @@ int template_properties(lua_State* L) {
     return 1;
 }
 
+Servo& servo(lua_State* L, const char* where) {
+    Handle& h = check_handle(L, 1, kServoType, where);
+    return h.session->scene.servo(h.id);
+}
+
+int servo_stress(lua_State* L) {
+    lua_pushnumber(L, servo(L, "servo:stress").stress);
+    return 1;
+}
+
+int servo_target(lua_State* L) {
+    lua_pushnumber(L, servo(L, "servo:target").def.target);
+    return 1;
+}
+
+int servo_set_stress(lua_State* L) {
+    const double v = finite_arg(L, 2, "servo:set_stress", "stress");
+    Servo& s = servo(L, "servo:set_stress");
+    s.def.target = v;
+    s.steps_within = 0;
+    return 0;
+}
+
+int servo_converged(lua_State* L) {
+    lua_pushboolean(L, servo(L, "servo:converged").converged());
+    return 1;
+}
+
+// servo:enable(false) stops driving the walls (they keep their velocity); it still measures.
+int servo_enable(lua_State* L) {
+    luaL_checktype(L, 2, LUA_TBOOLEAN);
+    Servo& s = servo(L, "servo:enable");
+    s.enabled = lua_toboolean(L, 2);
+    s.steps_within = 0;
+    return 0;
+}
+
+int servo_error(lua_State* L) {
+    lua_pushnumber(L, servo(L, "servo:error").error());
+    return 1;
+}
+
+// material:set{friction = 0, ...}: change some properties of a material (e.g.
+// switch friction off to relax a sample); the rest stay as they are.
+int material_set(lua_State* L) {
+    Handle& h = check_handle(L, 1, kMaterialType, "material:set");
+    Scene& scene = h.session->scene;
+    Material m = scene.materials().materials.at(h.id);
+    Options o(L, 2, "material:set");
+    m.density = o.number("density", m.density);
+    m.kn = o.number("kn", m.kn);
+    m.ks = o.number("ks", m.ks);
+    m.friction = o.number("friction", m.friction);
+    m.damping_ratio = o.number("damping_ratio", m.damping_ratio);
+    m.rolling_friction = o.number("rolling_friction", m.rolling_friction);
+    m.rolling_stiffness = o.number("rolling_stiffness", m.rolling_stiffness);
+    o.done();
+    scene.set_material(h.id, m);
+    return 0;
+}
+
+int material_get(lua_State* L) {
+    Handle& h = check_handle(L, 1, kMaterialType, "material:get");
+    const Material& m = h.session->scene.materials().materials.at(h.id);
+    lua_createtable(L, 0, 7);
+    const std::pair<const char*, double> fields[] = {{"density", m.density},
+                                                     {"kn", m.kn},
+                                                     {"ks", m.ks},
+                                                     {"friction", m.friction},
+                                                     {"damping_ratio", m.damping_ratio},
+                                                     {"rolling_friction", m.rolling_friction},
+                                                     {"rolling_stiffness", m.rolling_stiffness}};
+    for (const auto& [k, v] : fields) {
+        lua_pushnumber(L, v);
+        lua_setfield(L, -2, k);
+    }
+    return 1;
+}
+
 int material_id(lua_State* L) {
     lua_pushinteger(L, check_handle(L, 1, kMaterialType, "material:id").id);
     return 1;
@@ -359,7 +438,10 @@ void register_handles(lua_State* L) {
                                      {nullptr, nullptr}};
     new_metatable(L, kWallType, wall_methods);
     add_tostring(L, kWallType, guarded<wall_tostring>);
-    const luaL_Reg material_methods[] = {{"id", guarded<material_id>}, {nullptr, nullptr}};
+    const luaL_Reg material_methods[] = {{"id", guarded<material_id>},
+                                         {"set", guarded<material_set>},
+                                         {"get", guarded<material_get>},
+                                         {nullptr, nullptr}};
     new_metatable(L, kMaterialType, material_methods);
     const luaL_Reg clump_methods[] = {{"id", guarded<clump_id>},
                                       {"position", guarded<clump_position>},
@@ -376,6 +458,14 @@ void register_handles(lua_State* L) {
     add_tostring(L, kClumpType, guarded<clump_tostring>);
     const luaL_Reg template_methods[] = {{"properties", guarded<template_properties>}, {nullptr, nullptr}};
     new_metatable(L, kTemplateType, template_methods);
+    const luaL_Reg servo_methods[] = {{"stress", guarded<servo_stress>},
+                                      {"target", guarded<servo_target>},
+                                      {"set_stress", guarded<servo_set_stress>},
+                                      {"converged", guarded<servo_converged>},
+                                      {"error", guarded<servo_error>},
+                                      {"enable", guarded<servo_enable>},
+                                      {nullptr, nullptr}};
+    new_metatable(L, kServoType, servo_methods);
 }
 
 }  // namespace grainlab::lua

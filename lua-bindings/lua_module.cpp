@@ -4,8 +4,13 @@
 #include <sstream>
 
 #include "core/rolling_equivalence.hpp"
+#include "io/hdf5_history.hpp"
 #include "lua-bindings/lua_types.hpp"
 #include "lua-bindings/lua_util.hpp"
+
+#ifndef GRAINLAB_SCRIPTS_DIR
+#define GRAINLAB_SCRIPTS_DIR "scripts"
+#endif
 
 #ifndef GRAINLAB_VERSION
 #define GRAINLAB_VERSION "unknown"
@@ -81,6 +86,29 @@ int equivalent_rolling(lua_State* L) {
     return 2;
 }
 
+// grainlab.write_attributes(file, {name = number or string, ...}): root
+// attributes of a closed HDF5 file, e.g. a results table after a run.
+int write_attributes(lua_State* L) {
+    const std::string path = luaL_checkstring(L, 1);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    std::vector<std::pair<std::string, double>> numbers;
+    std::vector<std::pair<std::string, std::string>> texts;
+    lua_pushnil(L);
+    while (lua_next(L, 2) != 0) {
+        if (lua_type(L, -2) != LUA_TSTRING) raise(L, "grainlab.write_attributes: names must be strings");
+        const std::string name = lua_tostring(L, -2);
+        if (lua_type(L, -1) == LUA_TNUMBER)
+            numbers.emplace_back(name, lua_tonumber(L, -1));
+        else if (lua_type(L, -1) == LUA_TSTRING)
+            texts.emplace_back(name, lua_tostring(L, -1));
+        else
+            raise(L, "grainlab.write_attributes: " + name + " must be a number or a string");
+        lua_pop(L, 1);
+    }
+    io::write_attributes(path, numbers, texts);
+    return 0;
+}
+
 int undefined_global(lua_State* L) {
     const char* name = lua_tostring(L, 2);
     return luaL_error(L, "undefined global '%s'", name ? name : "?");
@@ -126,10 +154,13 @@ int open_module(lua_State* L) {
     const luaL_Reg functions[] = {{"scene", guarded<new_scene>},
                                   {"params", guarded<params>},
                                   {"equivalent_rolling_friction", guarded<equivalent_rolling>},
+                                  {"write_attributes", guarded<write_attributes>},
                                   {nullptr, nullptr}};
     luaL_newlib(L, functions);
     lua_pushstring(L, GRAINLAB_VERSION);
     lua_setfield(L, -2, "version");
+    lua_pushstring(L, GRAINLAB_SCRIPTS_DIR);
+    lua_setfield(L, -2, "scripts_dir");
     return 1;
 }
 

@@ -176,6 +176,73 @@ int scene_clump(lua_State* L) {
     return 1;
 }
 
+std::uint32_t wall_arg(lua_State* L, int index, Session& s, const std::string& where) {
+    Handle& h = check_handle(L, index, kWallType, where.c_str());
+    if (h.session != &s) raise(L, where + ": wall belongs to another scene");
+    return h.id;
+}
+
+// scene:servo{walls = {w, ...}, stress =, alpha = 0.5, max_speed = 1, span = {wa, wb},
+//             tolerance = 5e-3, hold = 100}
+int scene_servo(lua_State* L) {
+    Session& s = self(L, "scene:servo");
+    Options o(L, 2, "scene:servo");
+    ServoDef d;
+    if (o.push("walls") != LUA_TTABLE) raise(L, "scene:servo: walls must be a table of walls");
+    for (lua_Integer k = 1; k <= luaL_len(L, -1); ++k) {
+        lua_rawgeti(L, -1, k);
+        d.walls.push_back(wall_arg(L, -1, s, "scene:servo: walls[" + std::to_string(k) + "]"));
+        lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+    d.target = o.number("stress");
+    d.alpha = o.number("alpha", d.alpha);
+    d.max_speed = o.number("max_speed", d.max_speed);
+    d.tolerance = o.number("tolerance", d.tolerance);
+    const std::int64_t hold = o.integer("hold", std::int64_t(d.hold));
+    require(hold > 0, "scene:servo", "hold", "> 0", hold);
+    d.hold = std::uint64_t(hold);
+    if (o.push("span") != LUA_TNIL) {
+        if (!lua_istable(L, -1) || luaL_len(L, -1) != 2) raise(L, "scene:servo: span must be {wall, wall}");
+        lua_rawgeti(L, -1, 1);
+        lua_rawgeti(L, -2, 2);
+        d.span = std::make_pair(wall_arg(L, -2, s, "scene:servo: span[1]"), wall_arg(L, -1, s, "scene:servo: span[2]"));
+        lua_pop(L, 2);
+    }
+    lua_pop(L, 1);
+    o.done();
+    push_handle(L, 1, kServoType, s.scene.add_servo(d));
+    return 1;
+}
+
+int scene_scale_radii(lua_State* L) {
+    Session& s = self(L, "scene:scale_radii");
+    s.scene.scale_radii(luaL_checknumber(L, 2));
+    return 0;
+}
+
+int scene_solid_area(lua_State* L) {
+    lua_pushnumber(L, self(L, "scene:solid_area").scene.solid_area());
+    return 1;
+}
+
+// scene:stress(area) -> sxx, syy, sxy (Love-Weber over the contacts, compression positive)
+int scene_stress(lua_State* L) {
+    Session& s = self(L, "scene:stress");
+    const double area = luaL_checknumber(L, 2);
+    require(area > 0, "scene:stress", "area", "> 0", area);
+    const StressTensor t = contact_stress(s.scene, area);
+    lua_pushnumber(L, t.xx);
+    lua_pushnumber(L, t.yy);
+    lua_pushnumber(L, 0.5 * (t.xy + t.yx));
+    return 3;
+}
+
+int scene_unbalanced(lua_State* L) {
+    lua_pushnumber(L, unbalanced_force_ratio(self(L, "scene:unbalanced_force_ratio").scene));
+    return 1;
+}
+
 int scene_clumps(lua_State* L) {
     Session& s = self(L, "scene:clumps");
     const auto& ids = s.scene.clumps().id;
@@ -191,9 +258,23 @@ int scene_clumps(lua_State* L) {
 int scene_box(lua_State* L) {
     Session& s = self(L, "scene:box");
     Options o(L, 2, "scene:box");
-    const double x0 = o.number("xmin"), y0 = o.number("ymin"), x1 = o.number("xmax"), y1 = o.number("ymax");
+    double x0 = o.number("xmin"), y0 = o.number("ymin"), x1 = o.number("xmax"), y1 = o.number("ymax");
     const std::uint32_t mat = material_arg(L, o, s);
+    // Per-side materials, e.g. softer lateral walls.
+    std::uint32_t side_mat[4] = {mat, mat, mat, mat};
+    const char* side_names[4] = {"bottom_material", "right_material", "top_material", "left_material"};
+    for (int k = 0; k < 4; ++k) {
+        if (o.push(side_names[k]) != LUA_TNIL) {
+            Handle& h = check_handle(L, -1, kMaterialType, "scene:box: material");
+            side_mat[k] = h.id;
+        }
+        lua_pop(L, 1);
+    }
+    // Walls reach past the corners by this fraction of the side, so that a
+    // sample whose walls move keeps closed corners.
+    const double extend = o.number("extend", 0.0);
     o.done();
+    require(extend >= 0, "scene:box", "extend", ">= 0", extend);
     require(x1 > x0, "scene:box", "xmax", "> xmin", x1);
     require(y1 > y0, "scene:box", "ymax", "> ymin", y1);
     const struct {
@@ -204,11 +285,13 @@ int scene_box(lua_State* L) {
                  {"top", {x1, y1}, {x0, y1}},
                  {"left", {x0, y1}, {x0, y0}}};
     lua_createtable(L, 0, 4);
+    int side_index = 0;
     for (const auto& side : sides) {
         WallDef w;
-        w.a = side.a;
-        w.b = side.b;
-        w.material = mat;
+        const Vec2 along = side.b - side.a;
+        w.a = side.a - extend * along;
+        w.b = side.b + extend * along;
+        w.material = side_mat[side_index++];
         push_handle(L, 1, kWallType, s.scene.add_wall(w));
         lua_setfield(L, -2, side.name);
     }
@@ -504,6 +587,11 @@ void register_scene(lua_State* L) {
                                 {"clump_template", guarded<scene_clump_template>},
                                 {"clump", guarded<scene_clump>},
                                 {"clumps", guarded<scene_clumps>},
+                                {"servo", guarded<scene_servo>},
+                                {"scale_radii", guarded<scene_scale_radii>},
+                                {"solid_area", guarded<scene_solid_area>},
+                                {"stress", guarded<scene_stress>},
+                                {"unbalanced_force_ratio", guarded<scene_unbalanced>},
                                 {"fill", guarded<scene_fill>},
                                 {"step", guarded<scene_step>},
                                 {"run", guarded<scene_run>},

@@ -17,6 +17,7 @@ inline constexpr const char* kWallType = "grainlab.Wall";
 inline constexpr const char* kMaterialType = "grainlab.Material";
 inline constexpr const char* kClumpType = "grainlab.Clump";
 inline constexpr const char* kTemplateType = "grainlab.ClumpTemplate";
+inline constexpr const char* kServoType = "grainlab.Servo";
 
 struct SceneBox {
     Session* session;

@@ -1,0 +1,49 @@
+// Servo-controlled walls (PFC style). Each step the servo measures the normal
+// stress on its walls, sigma = F.n_out / A (unit thickness: force per length),
+// and moves each wall along its inward normal with
+//   v = G (sigma_target - sigma),   G = alpha A / (K_c dt),
+// K_c the sum of the normal stiffnesses of the wall's contacts: the stress
+// error then shrinks by (1 - alpha) per step (alpha < 1: no overshoot;
+// alpha >= 2 diverges). The speed is capped; a wall without contacts moves in
+// at the cap. The wall's tangential velocity is left as it is.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "core/wall.hpp"
+
+namespace grainlab {
+
+struct ServoDef {
+    std::vector<std::uint32_t> walls;   // wall ids (indices into the wall array are resolved by Scene)
+    double target = 0.0;                // stress [Pa = N/m per unit thickness], compression > 0
+    double alpha = 0.5;
+    double max_speed = 1.0;             // [m/s]
+    // Loaded length A: the distance between these two (parallel) walls, or the wall's own length.
+    std::optional<std::pair<std::uint32_t, std::uint32_t>> span;
+    double tolerance = 5e-3;            // relative stress error for convergence
+    std::uint64_t hold = 100;           // steps the error must stay below tolerance
+};
+
+struct Servo {
+    ServoDef def;
+    std::vector<std::size_t> wall_index;          // into the scene's walls
+    std::optional<std::pair<std::size_t, std::size_t>> span_index;
+    double stress = 0.0;                           // measured, mean over the walls, last step
+    bool enabled = true;                           // off: measures, leaves the walls' velocities
+    std::uint64_t steps_within = 0;                // consecutive steps within tolerance
+    bool converged() const { return steps_within >= def.hold; }
+    double error() const { return def.target != 0 ? (stress - def.target) / def.target : stress; }
+};
+
+// Loaded length of wall w for a servo: the span between two walls measured
+// along w, or w's length.
+double loaded_length(const Servo& s, const std::vector<Wall>& walls, std::size_t w);
+
+// Measure every servo's stress and set its walls' normal velocities.
+void apply_servos(std::vector<Servo>& servos, std::vector<Wall>& walls, double dt);
+
+}  // namespace grainlab

@@ -1,0 +1,87 @@
+-- The paper's biaxial test (SPEC "Biaxial test"): grains in a 1:2 sample with
+-- frictionless walls (lateral ones at a tenth of the particles' stiffness),
+-- isotropic consolidation to 1 MPa, then shear to 12% axial strain at a
+-- chosen inertial number with the lateral walls servo-held at 1 MPa.
+--   grainlab examples/biaxial.lua                          1500 disks with rolling resistance (RL)
+--   grainlab examples/biaxial.lua family=clumps delta=1.10 binary clumps (CP)
+--   grainlab examples/biaxial.lua count=5792               the paper's full size
+-- Writes out/biaxial-<family>/: VTK frames, history.h5 (with the results as
+-- attributes) and biaxial.png (q and eps_v against eps_1).
+local sample = require("grainlab.sample")
+local biaxial = require("grainlab.biaxial")
+
+local p = grainlab.params{
+    family = "disks",          -- "disks" (RL: rolling resistance) or "clumps" (CP: binary clumps)
+    count = 1500,              -- grains; the box keeps the paper's density (90 x 180 mm at 5792)
+    delta = 1.10,              -- clump spacing; for disks, mu_r is its equivalent unless mu_r is given
+    mu_r = -1,                 -- rolling friction for disks (< 0: equivalent of delta, exact formula)
+    kr = 500,                  -- rolling stiffness per disk [N m]
+    confining = 1e6,           -- [Pa]
+    inertial_number = 1e-4,    -- loading rate, I = eps_dot d sqrt(rho / p)
+    final_strain = 0.12,
+    porosity = 0.14,
+    damping = 0.7,             -- local damping (PFC's legacy value)
+    seed = 1,
+    out = "",                  -- default out/biaxial-<family>
+    frames = 24,
+}
+if p.family ~= "disks" and p.family ~= "clumps" then
+    error("family must be 'disks' or 'clumps', got '" .. p.family .. "'")
+end
+local out = p.out ~= "" and p.out or ("out/biaxial-" .. p.family)
+os.execute("mkdir -p " .. out)
+local width = 0.09 * math.sqrt(p.count / 5792)
+local height = 2 * width
+local density, diameter = 2650, 1.75e-3
+
+local scene = grainlab.scene{local_damping = p.damping}
+local mu_r, label = 0, string.format("clumps, delta = %.2f", p.delta)
+if p.family == "disks" then
+    mu_r = p.mu_r >= 0 and p.mu_r or grainlab.equivalent_rolling_friction(p.delta)
+    label = string.format("disks, mu_r = %.4f%s, k_r = %g N m", mu_r,
+                          p.mu_r >= 0 and "" or string.format(" (equivalent of delta = %.2f)", p.delta), p.kr)
+end
+local grain = scene:material{density = density, kn = 5e8, ks = 2.5e8, friction = 0.5, rolling_friction = mu_r,
+                             rolling_stiffness = p.family == "disks" and p.kr or 0}
+local stiff_wall = scene:material{kn = 5e8, ks = 2.5e8, friction = 0}
+local soft_wall = scene:material{kn = 5e7, ks = 2.5e7, friction = 0}
+local walls = scene:box{xmin = 0, ymin = 0, xmax = width, ymax = height, material = stiff_wall,
+                        left_material = soft_wall, right_material = soft_wall, extend = 0.25}
+print(string.format("biaxial: %d grains (%s) in %.1f x %.1f mm", p.count, label, width * 1e3, height * 1e3))
+
+local t0 = os.clock()
+sample.generate{scene = scene, material = grain, region = {0, 0, width, height}, count = p.count,
+                radius = {0.75e-3, 1.0e-3}, porosity = p.porosity, seed = p.seed,
+                template = p.family == "clumps" and scene:clump_template{delta = p.delta} or nil}
+local lateral, axial = biaxial.consolidate{scene = scene, walls = walls, stress = {p.confining, p.confining}}
+local w, h = biaxial.dimensions(walls)
+print(string.format("after consolidation: porosity %.4f, coordination %.2f, contact stress (%.4g, %.4g) Pa",
+                    1 - scene:solid_area() / (w * h), scene:coordination(), scene:stress(w * h)))
+
+local shear_steps = math.floor(p.final_strain / (p.inertial_number / (diameter * math.sqrt(density / p.confining))) /
+                               scene:dt())
+scene:vtk{dir = out, name = "biaxial", every = math.max(1, shear_steps // p.frames)}
+local steps0 = scene:steps()
+local rows, rate = biaxial.shear{scene = scene, walls = walls, lateral = lateral, axial = axial,
+                                 confining = p.confining, inertial_number = p.inertial_number,
+                                 final_strain = p.final_strain, diameter = diameter, density = density,
+                                 history = out .. "/history.h5", record_every = math.max(1, shear_steps // 400)}
+local shear_steps_done = scene:steps() - steps0
+scene:close()
+
+local r = biaxial.results(rows)
+biaxial.print_results(r, label)
+local achieved = {}
+for _, row in ipairs(rows) do achieved[#achieved + 1] = row.inertial_number end
+table.sort(achieved)
+print(string.format("shear: %d steps, strain rate %.4g 1/s, inertial number %.3g (median achieved %.3g); %.1f s CPU in all",
+                    shear_steps_done, rate, p.inertial_number, achieved[(#achieved + 1) // 2], os.clock() - t0))
+local attributes = {family = p.family, grains = p.count, inertial_number = p.inertial_number,
+                    strain_rate = rate, confining = p.confining, local_damping = p.damping, mu_r = mu_r,
+                    delta = p.delta, shear_steps = shear_steps_done}
+for k, v in pairs(r) do attributes[k] = v end
+for k, v in pairs(biaxial.definitions) do attributes["definition_" .. k] = v end
+grainlab.write_attributes(out .. "/history.h5", attributes)
+local plot = string.format("/usr/bin/python3 %q %q %q", grainlab.scripts_dir .. "/plot_biaxial.py",
+                           out .. "/history.h5", out .. "/biaxial.png")
+if os.execute(plot) then print("plot: " .. out .. "/biaxial.png") else print("plot failed: " .. plot) end
