@@ -361,13 +361,19 @@ int scene_run(lua_State* L) {
     } else {
         lua_pop(L, 1);
     }
+    if (o.push("progress") != LUA_TNIL) {
+        luaL_checktype(L, -1, LUA_TFUNCTION);
+        r.progress_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+    } else {
+        lua_pop(L, 1);
+    }
     o.done();
     if (r.steps == 0 && r.until_ref == LUA_NOREF) raise(L, "scene:run: give steps, until, or both");
     struct Unref {
         lua_State* L;
         int ref;
         ~Unref() { luaL_unref(L, LUA_REGISTRYINDEX, ref); }
-    } unref{L, r.until_ref};
+    } unref_until{L, r.until_ref}, unref_progress{L, r.progress_ref};
     lua_pushinteger(L, lua_Integer(run(L, s, r)));
     return 1;
 }

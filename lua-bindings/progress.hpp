@@ -12,7 +12,10 @@ namespace grainlab::lua {
 class Progress {
 public:
     Progress(std::uint64_t first_step, std::uint64_t target_steps);   // target 0: unknown
-    void update(std::uint64_t step, double time, const std::string& extra = {});
+    // `fraction` in (0, 1] (negative: unknown) gives the ETA when the step target does not.
+    void update(std::uint64_t step, double time, const std::string& extra = {}, double fraction = -1.0);
+    // True when update() would print now (so that a caller computes `extra` only then).
+    bool due() const;
     void finish();
 
 private:

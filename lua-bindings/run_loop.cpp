@@ -96,7 +96,16 @@ std::uint64_t run(lua_State* L, Session& s, const RunRequest& request) {
             throw RunError(message("interrupted by signal ", interrupt_signal(), " at step ", now,
                                    "; history flushed and a last frame written"));
         }
-        progress.update(now, scene.time());
+        if (request.progress_ref != LUA_NOREF && progress.due()) {
+            lua_rawgeti(L, LUA_REGISTRYINDEX, request.progress_ref);
+            lua_call(L, 0, 2);
+            const double fraction = lua_isnumber(L, -2) ? lua_tonumber(L, -2) : -1.0;
+            const std::string text = lua_isstring(L, -1) ? lua_tostring(L, -1) : "";
+            lua_pop(L, 2);
+            progress.update(now, scene.time(), text, fraction);
+        } else {
+            progress.update(now, scene.time());
+        }
     }
     progress.finish();
     observe_now(L, s, true);

@@ -13,6 +13,7 @@ struct RunRequest {
     std::uint64_t steps = 0;             // 0: no step limit (then `until_ref` is required)
     int until_ref = LUA_NOREF;           // function returning true to stop
     std::uint64_t check_every = 100;     // steps between calls of `until`
+    int progress_ref = LUA_NOREF;        // function returning fraction done [, text] for the progress line
 };
 
 // Returns the number of steps taken.

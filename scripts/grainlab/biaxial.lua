@@ -112,9 +112,12 @@ function biaxial.shear(opts)
     end
     scene:every(opts.record_every or 500, function() rows[#rows + 1] = state() end)
     rows[1] = state()
-    scene:run{steps = 10 * expected + 1000, check_every = 50, ["until"] = function()
-        return state().eps1 >= final
-    end}
+    scene:run{steps = 10 * expected + 1000, check_every = 50,
+              ["until"] = function() return state().eps1 >= final end,
+              progress = function()
+                  local s = state()
+                  return s.eps1 / final, string.format("eps1 %.2f%%  q %.3g MPa", 100 * s.eps1, s.q / 1e6)
+              end}
     rows[#rows + 1] = state()
     walls.top:set_velocity(0, 0)
     walls.bottom:set_velocity(0, 0)
