@@ -8,6 +8,7 @@ include(GoogleTest)
 add_executable(test_core
   scenes.cpp
   test_broad_phase.cpp
+  test_clumps.cpp
   test_collision.cpp
   test_determinism.cpp
   test_energy.cpp
