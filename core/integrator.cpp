@@ -99,7 +99,9 @@ struct DiskLeapfrog {
         DiskKin* kin = s.kin.data();
         Load* load = s.load.data();
         const Vec2* ref = s.ref.data();
-        double max_d2 = 0.0;
+        // `poison` stays 0 while every value is finite and becomes NaN otherwise
+        // (0 * inf and 0 * NaN are NaN): a free check that survives std::max.
+        double max_d2 = 0.0, poison = 0.0;
         Sums sums;
         for (std::size_t k = 0; k < a.free_disks; ++k) {
             DiskKin& d = kin[k];
@@ -108,11 +110,12 @@ struct DiskLeapfrog {
             const Load* applied = (I & kIApplied) != 0 ? &s.applied[k] : nullptr;
             advance<I>(d.x, d.y, d.vx, d.vy, d.w, s.angle[k], f, applied, d.m, s.inv_mass[k],
                        (I & kIEnergy) != 0 ? 1.0 / s.inv_inertia[k] : 0.0, s.inv_inertia[k], d.fixity, a, sums);
-            const double ex = d.x - ref[k].x, ey = d.y - ref[k].y;
-            max_d2 = std::max(max_d2, ex * ex + ey * ey);
+            const double ex = d.x - ref[k].x, ey = d.y - ref[k].y, e2 = ex * ex + ey * ey;
+            max_d2 = std::max(max_d2, e2);
+            poison += 0.0 * (e2 + d.vx + d.vy + d.w);
         }
         book<I>(a, sums);
-        return max_d2;
+        return max_d2 + poison;
     }
 };
 
@@ -123,7 +126,7 @@ struct ClumpLeapfrog {
         ClumpStore& c = *a.clumps;
         DiskKin* kin = s.kin.data();
         Load* load = s.load.data();
-        double max_d2 = 0.0;
+        double max_d2 = 0.0, poison = 0.0;
         Sums sums;
         for (std::size_t k = 0; k < c.size(); ++k) {
             // Gather: the members' forces, and their moments about the centroid.
@@ -153,12 +156,13 @@ struct ClumpLeapfrog {
                 d.vy = c.vel[k].y + c.w[k] * arm.x;
                 d.w = c.w[k];
                 s.angle[row] = c.angle[k];
-                const double ex = d.x - s.ref[row].x, ey = d.y - s.ref[row].y;
-                max_d2 = std::max(max_d2, ex * ex + ey * ey);
+                const double ex = d.x - s.ref[row].x, ey = d.y - s.ref[row].y, e2 = ex * ex + ey * ey;
+                max_d2 = std::max(max_d2, e2);
+                poison += 0.0 * (e2 + d.vx + d.vy + d.w);
             }
         }
         book<I>(a, sums);
-        return max_d2;
+        return max_d2 + poison;
     }
 };
 

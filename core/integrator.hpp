@@ -24,7 +24,7 @@ struct IntegratorArgs {
 
 // Each advances its bodies, clears the loads it read, and returns the largest
 // squared displacement of a disk (member disks included) since the last
-// pair-list build.
+// pair-list build, or NaN if any position or velocity is no longer finite.
 using IntegrateFn = double (*)(const IntegratorArgs&);
 IntegrateFn disk_integrator(unsigned effects);
 IntegrateFn clump_integrator(unsigned effects);

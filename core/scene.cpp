@@ -14,6 +14,10 @@ void validate(const SceneSettings& s, const char* where) {
     require(std::isfinite(s.dt) && s.dt >= 0, where, "dt", ">= 0 (0 = automatic)", s.dt);
     require(s.dt_safety > 0 && s.dt_safety <= 1, where, "dt_safety", "in (0, 1]", s.dt_safety);
     require(std::isfinite(s.skin), where, "skin", "finite", s.skin);
+    if (s.domain) {
+        const auto& d = *s.domain;
+        require(d[2] > d[0] && d[3] > d[1], where, "domain", "{xmin, ymin, xmax, ymax} with max > min", d[2] - d[0]);
+    }
 }
 
 Scene::Scene(SceneSettings settings) : settings_(settings) { validate(settings_, "scene"); }

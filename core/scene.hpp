@@ -3,6 +3,7 @@
 // ids (creation order, never reused); rows are an internal detail.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -29,6 +30,8 @@ struct SceneSettings {
     double dt_safety = 0.8;      // automatic step = safety * critical (Gershgorin) bound
     double skin = -1.0;          // Verlet skin [m]; < 0: 0.2 x mean radius at the first step
     bool track_energy = false;
+    // Bodies must stay inside {xmin, ymin, xmax, ymax}; checked at each pair-list build.
+    std::optional<std::array<double, 4>> domain;
 };
 
 void validate(const SceneSettings& s, const char* where);
@@ -147,6 +150,8 @@ private:
     bool needs_rebuild(double max_disk_d2) const;
     void choose_step();
     void advance_walls(EnergyStep& e);
+    [[noreturn]] void report_bad_state() const;
+    void check_domain() const;
     void begin_energy_tracking();
 
     SceneSettings settings_;

@@ -48,7 +48,35 @@ void Scene::sort_by_cell() {
     partitioned_ = true;
 }
 
+void Scene::report_bad_state() const {
+    for (std::size_t k = 0; k < disks_.size(); ++k) {
+        const DiskKin& d = disks_.kin[k];
+        if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.vx) || !std::isfinite(d.vy) ||
+            !std::isfinite(d.w))
+            throw RunError(message("step ", step_count_ + 1, ": body ", disks_.id[k],
+                                   " has a non-finite state: position (", d.x, ", ", d.y, "), velocity (", d.vx, ", ",
+                                   d.vy, "), omega ", d.w, "; time step ", dt_, " s, critical bound ",
+                                   critical_step(disks_, clumps_, walls_, materials_, disk_pairs_, wall_pairs_)
+                                       .critical_dt,
+                                   " s"));
+    }
+    throw RunError(message("step ", step_count_ + 1, ": a non-finite state (body not found)"));
+}
+
+void Scene::check_domain() const {
+    if (!settings_.domain) return;
+    const auto& box = *settings_.domain;
+    for (std::size_t k = 0; k < disks_.size(); ++k) {
+        const DiskKin& d = disks_.kin[k];
+        if (d.x < box[0] || d.x > box[2] || d.y < box[1] || d.y > box[3])
+            throw RunError(message("step ", step_count_, ": body ", disks_.id[k], " left the domain at (", d.x, ", ",
+                                   d.y, "), velocity (", d.vx, ", ", d.vy, "); domain [", box[0], ", ", box[2],
+                                   "] x [", box[1], ", ", box[3], "]"));
+    }
+}
+
 void Scene::rebuild() {
+    check_domain();
     auto t = Clock::now();
     if (skin_ <= 0.0) skin_ = settings_.skin > 0 ? settings_.skin : 0.2 * mean_radius(disks_);
     if (times_.rebuilds % kSortEvery == 0 || !partitioned_) sort_by_cell();
@@ -150,6 +178,7 @@ void Scene::step(std::uint64_t n) {
                 energy_.boundary_work += e.boundary_work;
             }
         }
+        if (!(max_d2 < INFINITY)) report_bad_state();
         ++step_count_;
         time_ += dt_;
         dt_prev_ = dt_;

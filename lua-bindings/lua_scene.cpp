@@ -1,5 +1,6 @@
 // grainlab.scene{...} and the methods of a scene: build, run, observe, read.
 #include <algorithm>
+#include <array>
 #include <cinttypes>
 #include <cstdio>
 
@@ -46,6 +47,18 @@ SceneSettings settings_from(lua_State* L, int index, const char* where) {
     s.dt_safety = o.number("dt_safety", s.dt_safety);
     s.skin = o.number("skin", s.skin);
     s.track_energy = o.boolean("track_energy", s.track_energy);
+    if (o.push("domain") != LUA_TNIL) {
+        if (!lua_istable(L, -1) || luaL_len(L, -1) != 4) raise(L, std::string(where) + ": domain must be {xmin, ymin, xmax, ymax}");
+        std::array<double, 4> d{};
+        for (int k = 0; k < 4; ++k) {
+            lua_rawgeti(L, -1, k + 1);
+            if (!lua_isnumber(L, -1)) raise(L, std::string(where) + ": domain must hold four numbers");
+            d[std::size_t(k)] = lua_tonumber(L, -1);
+            lua_pop(L, 1);
+        }
+        s.domain = d;
+    }
+    lua_pop(L, 1);
     o.done();
     validate(s, where);
     return s;
