@@ -2,6 +2,7 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_library(grainlab_core STATIC
+  archive.cpp
   broad_phase.cpp
   clump_template.cpp
   contact_kernels.cpp

@@ -143,6 +143,7 @@ public:
     unsigned effects() const;   // the Effect mask the next step will use (valid after a rebuild)
 
 private:
+    friend struct SceneArchiver;   // checkpoints: core/archive.cpp
     void rebuild();
     void sort_by_cell();
     void permute_rows(const std::vector<std::uint32_t>& order);

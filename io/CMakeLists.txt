@@ -22,6 +22,7 @@ endif()
 add_library(grainlab_io STATIC
   vtk_series.cpp
   hdf5_history.cpp
+  checkpoint_file.cpp
 )
 # The repository root, so that users write #include "io/vtk_series.hpp".
 get_filename_component(_grainlab_root "${CMAKE_CURRENT_SOURCE_DIR}" DIRECTORY)

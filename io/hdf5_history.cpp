@@ -8,8 +8,15 @@
 
 #include <hdf5.h>
 
+#include "io/hdf5_util.hpp"
+
 namespace grainlab::io {
 namespace {
+
+using hdf5::check;
+using hdf5::hdf5_error;
+using hdf5::Id;
+using hdf5::QuietErrors;
 
 // Chunk length of every column. Rows arrive in blocks of kBufferRows, so a
 // chunk is rewritten up to 16 times before it is full; 8 KiB chunks keep the
@@ -18,92 +25,6 @@ constexpr hsize_t kChunkRows = 1024;
 
 using Value = std::variant<double, std::string>;
 using Attributes = std::vector<std::pair<std::string, Value>>;
-
-// Owns one HDF5 identifier and closes it with the matching H5?close.
-class Id {
-public:
-    using Closer = herr_t (*)(hid_t);
-    Id() = default;
-    Id(hid_t id, Closer closer) : id_(id), closer_(closer) {}
-    Id(Id&& other) noexcept : id_(other.id_), closer_(other.closer_) {
-        other.id_ = H5I_INVALID_HID;
-    }
-    Id& operator=(Id&& other) noexcept {
-        if (this != &other) {
-            reset();
-            id_ = other.id_;
-            closer_ = other.closer_;
-            other.id_ = H5I_INVALID_HID;
-        }
-        return *this;
-    }
-    Id(const Id&) = delete;
-    Id& operator=(const Id&) = delete;
-    ~Id() { reset(); }
-
-    hid_t get() const { return id_; }
-    // Closing a file flushes it, so its status matters to close().
-    herr_t reset() {
-        herr_t status = 0;
-        if (id_ >= 0) status = closer_(id_);
-        id_ = H5I_INVALID_HID;
-        return status;
-    }
-
-private:
-    hid_t id_ = H5I_INVALID_HID;
-    Closer closer_ = nullptr;
-};
-
-// HDF5 prints its error stack to stderr by default; we turn the stack into
-// the exception text instead. Restores the previous handler on exit so that
-// other HDF5 users in the process keep their setting.
-class QuietErrors {
-public:
-    QuietErrors() {
-        H5Eget_auto2(H5E_DEFAULT, &handler_, &data_);
-        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    }
-    ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, handler_, data_); }
-    QuietErrors(const QuietErrors&) = delete;
-    QuietErrors& operator=(const QuietErrors&) = delete;
-
-private:
-    H5E_auto2_t handler_ = nullptr;
-    void* data_ = nullptr;
-};
-
-herr_t collect_description(unsigned, const H5E_error2_t* error, void* client) {
-    auto& descriptions = *static_cast<std::vector<std::string>*>(client);
-    if (error->desc && *error->desc) descriptions.push_back(error->desc);
-    return 0;
-}
-
-// The outermost description of the current error stack (what the API call
-// failed to do) and the innermost (why: often the OS reason), then clears
-// the stack. The levels between repeat the same story.
-std::string error_stack() {
-    std::vector<std::string> descriptions;
-    H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_description, &descriptions);
-    H5Eclear2(H5E_DEFAULT);
-    if (descriptions.empty()) return "unknown HDF5 error";
-    std::string text = descriptions.front();
-    if (descriptions.size() > 1) text += ": " + descriptions.back();
-    for (char& c : text)
-        if (c == '\n') c = ' ';
-    return text;
-}
-
-std::runtime_error hdf5_error(const std::string& path, const std::string& action) {
-    return std::runtime_error("HDF5 file '" + path + "': cannot " + action + ": " + error_stack());
-}
-
-// HDF5 calls return a negative value on failure.
-template <typename Result>
-Result check(Result result, const std::string& path, const std::string& action) {
-    if (result < 0) throw hdf5_error(path, action);
-    return result;
-}
 
 void validate_columns(const std::vector<std::string>& columns) {
     if (columns.empty()) throw std::invalid_argument("Hdf5History: at least one column is needed");

@@ -152,6 +152,7 @@ int open_module(lua_State* L) {
     register_handles(L);
     register_scene(L);
     const luaL_Reg functions[] = {{"scene", guarded<new_scene>},
+                                  {"restore", guarded<restore_scene>},
                                   {"params", guarded<params>},
                                   {"equivalent_rolling_friction", guarded<equivalent_rolling>},
                                   {"write_attributes", guarded<write_attributes>},

@@ -4,7 +4,9 @@
 #include <cinttypes>
 #include <cstdio>
 
+#include "core/archive.hpp"
 #include "core/error.hpp"
+#include "io/checkpoint_file.hpp"
 #include "core/fill.hpp"
 #include "core/measure.hpp"
 #include "core/state_hash.hpp"
@@ -253,6 +255,66 @@ int scene_stress(lua_State* L) {
 
 int scene_unbalanced(lua_State* L) {
     lua_pushnumber(L, unbalanced_force_ratio(self(L, "scene:unbalanced_force_ratio").scene));
+    return 1;
+}
+
+// scene:checkpoint(file [, {name = number or string, ...}]): the complete
+// state, and the protocol's own values, written atomically.
+int scene_checkpoint(lua_State* L) {
+    Session& s = self(L, "scene:checkpoint");
+    const std::string file = luaL_checkstring(L, 2);
+    Archive a = save_scene(s.scene);
+    if (!lua_isnoneornil(L, 3)) {
+        luaL_checktype(L, 3, LUA_TTABLE);
+        lua_pushnil(L);
+        while (lua_next(L, 3) != 0) {
+            if (lua_type(L, -2) != LUA_TSTRING) raise(L, "scene:checkpoint: data names must be strings");
+            const std::string name = lua_tostring(L, -2);
+            if (lua_type(L, -1) == LUA_TNUMBER)
+                a.user_numbers[name] = lua_tonumber(L, -1);
+            else if (lua_type(L, -1) == LUA_TSTRING)
+                a.user_texts[name] = lua_tostring(L, -1);
+            else
+                raise(L, "scene:checkpoint: data '" + name + "' must be a number or a string");
+            lua_pop(L, 1);
+        }
+    }
+    io::write_checkpoint(file, a);
+    return 0;
+}
+
+// scene:autosave{file =, every = 100000}: a checkpoint every N steps, at the
+// end of each run, and when the run is interrupted (SIGINT, SIGTERM).
+int scene_autosave(lua_State* L) {
+    Session& s = self(L, "scene:autosave");
+    Options o(L, 2, "scene:autosave");
+    const std::string file = o.string("file", "checkpoint.h5");
+    const std::int64_t every = o.integer("every", 100000);
+    o.done();
+    require(every > 0, "scene:autosave", "every", "> 0", every);
+    auto obs = std::make_unique<CheckpointObserver>(std::uint64_t(every), file);
+    obs->next = s.scene.steps() + std::uint64_t(every);
+    s.observers.push_back(std::move(obs));
+    return 0;
+}
+
+int scene_walls(lua_State* L) {
+    Session& s = self(L, "scene:walls");
+    lua_createtable(L, int(s.scene.walls().size()), 0);
+    for (std::size_t k = 0; k < s.scene.walls().size(); ++k) {
+        push_handle(L, 1, kWallType, s.scene.walls()[k].id);
+        lua_rawseti(L, -2, lua_Integer(k + 1));
+    }
+    return 1;
+}
+
+int scene_servos(lua_State* L) {
+    Session& s = self(L, "scene:servos");
+    lua_createtable(L, int(s.scene.servos().size()), 0);
+    for (std::size_t k = 0; k < s.scene.servos().size(); ++k) {
+        push_handle(L, 1, kServoType, std::uint32_t(k));
+        lua_rawseti(L, -2, lua_Integer(k + 1));
+    }
     return 1;
 }
 
@@ -588,6 +650,30 @@ int scene_close(lua_State* L) {
 
 }  // namespace
 
+// grainlab.restore(file) -> scene, data: a scene continuing bit for bit from a
+// checkpoint (observers and callbacks are the script's to set again), and the
+// protocol values stored with it.
+int restore_scene(lua_State* L) {
+    const std::string file = luaL_checkstring(L, 1);
+    const Archive a = io::read_checkpoint(file);
+    std::unique_ptr<Scene> scene = load_scene(a);
+    auto* box = static_cast<SceneBox*>(lua_newuserdatauv(L, sizeof(SceneBox), 0));
+    box->session = nullptr;
+    luaL_setmetatable(L, kSceneType);
+    box->session = new Session(std::move(*scene));
+    box->session->L = L;
+    lua_createtable(L, 0, int(a.user_numbers.size() + a.user_texts.size()));
+    for (const auto& [k, v] : a.user_numbers) {
+        lua_pushnumber(L, v);
+        lua_setfield(L, -2, k.c_str());
+    }
+    for (const auto& [k, v] : a.user_texts) {
+        lua_pushstring(L, v.c_str());
+        lua_setfield(L, -2, k.c_str());
+    }
+    return 2;
+}
+
 int new_scene(lua_State* L) {
     const SceneSettings settings = settings_from(L, 1, "grainlab.scene");
     auto* box = static_cast<SceneBox*>(lua_newuserdatauv(L, sizeof(SceneBox), 0));
@@ -607,6 +693,10 @@ void register_scene(lua_State* L) {
                                 {"clump", guarded<scene_clump>},
                                 {"clumps", guarded<scene_clumps>},
                                 {"servo", guarded<scene_servo>},
+                                {"checkpoint", guarded<scene_checkpoint>},
+                                {"autosave", guarded<scene_autosave>},
+                                {"walls", guarded<scene_walls>},
+                                {"servos", guarded<scene_servos>},
                                 {"scale_radii", guarded<scene_scale_radii>},
                                 {"solid_area", guarded<scene_solid_area>},
                                 {"stress", guarded<scene_stress>},

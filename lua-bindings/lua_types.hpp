@@ -37,5 +37,6 @@ void push_handle(lua_State* L, int scene_index, const char* type, std::uint32_t 
 void register_scene(lua_State* L);     // metatable of grainlab.Scene, and grainlab.scene
 void register_handles(lua_State* L);   // metatables of Disk, Wall, Material
 int new_scene(lua_State* L);
+int restore_scene(lua_State* L);
 
 }  // namespace grainlab::lua

@@ -1,11 +1,15 @@
 #include "lua-bindings/observers.hpp"
 
+#include "core/archive.hpp"
 #include "core/error.hpp"
+#include "io/checkpoint_file.hpp"
 #include "core/measure.hpp"
 #include "lua-bindings/lua_util.hpp"
 #include "lua-bindings/scene_frames.hpp"
 
 namespace grainlab::lua {
+
+void CheckpointObserver::observe(lua_State*, Session& s) { io::write_checkpoint(path_, save_scene(s.scene)); }
 
 VtkObserver::VtkObserver(std::uint64_t every, const std::string& dir, const std::string& name)
     : Observer(every), series_(dir, name) {}

@@ -27,6 +27,16 @@ struct RowContext {
     std::size_t disk_disk, disk_wall;
 };
 
+// Writes a checkpoint every `every` steps, and on an interrupt.
+class CheckpointObserver : public Observer {
+public:
+    CheckpointObserver(std::uint64_t every, std::string path) : Observer(every), path_(std::move(path)) {}
+    void observe(lua_State* L, Session& s) override;
+
+private:
+    std::string path_;
+};
+
 // A column is either built in (a getter on the scene) or a Lua function
 // returning a number, called when a row is recorded.
 struct HistoryColumn {

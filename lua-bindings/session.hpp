@@ -39,6 +39,7 @@ struct Callback {
 
 struct Session {
     explicit Session(SceneSettings settings) : scene(settings) {}
+    explicit Session(Scene&& restored) : scene(std::move(restored)) {}
     ~Session();
     Scene scene;
     std::vector<Callback> callbacks;
