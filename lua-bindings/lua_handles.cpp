@@ -366,13 +366,7 @@ int material_set(lua_State* L) {
     Scene& scene = h.session->scene;
     Material m = scene.materials().materials.at(h.id);
     Options o(L, 2, "material:set");
-    m.density = o.number("density", m.density);
-    m.kn = o.number("kn", m.kn);
-    m.ks = o.number("ks", m.ks);
-    m.friction = o.number("friction", m.friction);
-    m.damping_ratio = o.number("damping_ratio", m.damping_ratio);
-    m.rolling_friction = o.number("rolling_friction", m.rolling_friction);
-    m.rolling_stiffness = o.number("rolling_stiffness", m.rolling_stiffness);
+    read_material(o, m);
     o.done();
     scene.set_material(h.id, m);
     return 0;

@@ -23,6 +23,16 @@ Session::~Session() {
         for (const Callback& c : callbacks) luaL_unref(L, LUA_REGISTRYINDEX, c.ref);
 }
 
+void read_material(Options& o, Material& m) {
+    m.density = o.number("density", m.density);
+    m.kn = o.number("kn", m.kn);
+    m.ks = o.number("ks", m.ks);
+    m.friction = o.number("friction", m.friction);
+    m.damping_ratio = o.number("damping_ratio", m.damping_ratio);
+    m.rolling_friction = o.number("rolling_friction", m.rolling_friction);
+    m.rolling_stiffness = o.number("rolling_stiffness", m.rolling_stiffness);
+}
+
 namespace {
 
 Session& self(lua_State* L, const char* where) { return check_session(L, 1, where); }
@@ -77,13 +87,7 @@ int scene_material(lua_State* L) {
     Session& s = self(L, "scene:material");
     Options o(L, 2, "scene:material");
     Material m;
-    m.density = o.number("density", m.density);
-    m.kn = o.number("kn", m.kn);
-    m.ks = o.number("ks", m.ks);
-    m.friction = o.number("friction", m.friction);
-    m.damping_ratio = o.number("damping_ratio", m.damping_ratio);
-    m.rolling_friction = o.number("rolling_friction", m.rolling_friction);
-    m.rolling_stiffness = o.number("rolling_stiffness", m.rolling_stiffness);
+    read_material(o, m);
     m.name = o.string("name", "");
     o.done();
     validate(m, "scene:material");

@@ -7,6 +7,8 @@
 
 #include <cstdint>
 
+#include "core/material.hpp"
+#include "lua-bindings/lua_util.hpp"
 #include "lua-bindings/session.hpp"
 
 namespace grainlab::lua {
@@ -36,6 +38,9 @@ void push_handle(lua_State* L, int scene_index, const char* type, std::uint32_t 
 
 void register_scene(lua_State* L);     // metatable of grainlab.Scene, and grainlab.scene
 void register_handles(lua_State* L);   // metatables of Disk, Wall, Material
+// Reads the material options present in `o` into `m` (absent ones keep m's values).
+void read_material(Options& o, Material& m);
+
 int new_scene(lua_State* L);
 int restore_scene(lua_State* L);
 
