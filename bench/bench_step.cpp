@@ -62,6 +62,30 @@ void run(benchmark::State& state, Law law) {
     state.counters["steps_per_rebuild"] = double(steps) / double(std::max<std::uint64_t>(1, s.stage_times().rebuilds - rebuilds0));
 }
 
+// Effect costs on one packing: each variant copies the settled frictional
+// packing and switches one effect, so the ratios compare like with like.
+enum class Effect { none, frictionless, rolling, viscous, energy, gravity };
+
+void effect(benchmark::State& state, Effect e) {
+    Packing& base = packing(5792, Law::frictional);
+    grainlab::Scene s = *base.scene;
+    grainlab::Material m = s.materials().materials[0];
+    if (e == Effect::frictionless) m.friction = 0.0;
+    if (e == Effect::rolling) m.rolling_friction = 0.14, m.rolling_stiffness = 500.0;
+    if (e == Effect::viscous) m.damping_ratio = 0.1;
+    s.set_material(0, m);
+    if (e == Effect::energy) s.set_track_energy(true);
+    if (e == Effect::gravity) s.set_gravity({0.0, -9.81});
+    s.step(10);   // the rebuild that the material change asks for, outside the timing
+    std::uint64_t steps = 0;
+    for (auto _ : state) {
+        s.step(100);
+        steps += 100;
+    }
+    state.counters["ns_per_particle_step"] = benchmark::Counter(
+        double(steps) * double(s.body_count()) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 void frictionless(benchmark::State& state) { run(state, Law::frictionless); }
 void frictional(benchmark::State& state) { run(state, Law::frictional); }
 void rolling(benchmark::State& state) { run(state, Law::rolling); }
@@ -69,6 +93,12 @@ void clumps(benchmark::State& state) { run(state, Law::clumps); }
 
 }  // namespace
 
+BENCHMARK_CAPTURE(effect, frictional_base, Effect::none)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK_CAPTURE(effect, friction_off, Effect::frictionless)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK_CAPTURE(effect, plus_rolling, Effect::rolling)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK_CAPTURE(effect, plus_viscous, Effect::viscous)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK_CAPTURE(effect, plus_energy, Effect::energy)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK_CAPTURE(effect, plus_gravity, Effect::gravity)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(frictionless)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(rolling)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(clumps)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
