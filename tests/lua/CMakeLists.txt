@@ -7,6 +7,14 @@ foreach(t api_errors resting_disk determinism)
 endforeach()
 add_test(NAME lua_outputs COMMAND grainlab ${lua_dir}/outputs.lua dir=${CMAKE_CURRENT_BINARY_DIR}/out-test)
 
+# Servo, measurements, sample generation and the biaxial protocol.
+foreach(t servo stress_tensor strains generation)
+  add_test(NAME lua_${t} COMMAND grainlab ${lua_dir}/${t}.lua WORKING_DIRECTORY ${lua_dir})
+endforeach()
+# Runs the protocol twice in separate processes (bit-for-bit repeatability).
+add_test(NAME lua_biaxial_small COMMAND grainlab ${lua_dir}/biaxial_small.lua exe=${exe}
+         out=${CMAKE_CURRENT_BINARY_DIR}/biaxial-small WORKING_DIRECTORY ${lua_dir})
+
 # Runs of grainlab whose exit status and output are checked by expect.lua.
 function(expect name script args status pattern)
   add_test(NAME lua_${name} COMMAND grainlab ${lua_dir}/expect.lua exe=${exe} script=${lua_dir}/${script}
@@ -19,3 +27,6 @@ expect(params_unknown params.lua "cout=25" fail "unknown parameter 'cout'")
 expect(params_type params.lua "count=many" fail "parameter count must be a number")
 expect(params_undeclared no_params.lua "x=1" fail "declares no parameters")
 expect(missing_script no_such_file.lua "" fail "cannot open")
+add_test(NAME lua_checkpoint COMMAND grainlab ${lua_dir}/checkpoint.lua dir=${CMAKE_CURRENT_BINARY_DIR}
+         WORKING_DIRECTORY ${lua_dir})
+expect(guard_domain guard_domain.lua "" fail "step [0-9]+: body [0-9]+ left the domain at")
