@@ -457,15 +457,31 @@ int scene_run(lua_State* L) {
     return 1;
 }
 
-// scene:every(n, function): call the function every n steps during runs.
+// scene:every(n, function) -> token: call the function every n steps during
+// runs, until scene:cancel(token).
 int scene_every(lua_State* L) {
     Session& s = self(L, "scene:every");
     const lua_Integer n = luaL_checkinteger(L, 2);
     require(n > 0, "scene:every", "n", "> 0", n);
     luaL_checktype(L, 3, LUA_TFUNCTION);
     lua_pushvalue(L, 3);
-    s.callbacks.push_back({std::uint64_t(n), s.scene.steps() + std::uint64_t(n), luaL_ref(L, LUA_REGISTRYINDEX)});
-    return 0;
+    const int ref = luaL_ref(L, LUA_REGISTRYINDEX);
+    s.callbacks.push_back({std::uint64_t(n), s.scene.steps() + std::uint64_t(n), ref});
+    lua_pushinteger(L, ref);
+    return 1;
+}
+
+int scene_cancel(lua_State* L) {
+    Session& s = self(L, "scene:cancel");
+    const lua_Integer token = luaL_checkinteger(L, 2);
+    if (s.running) raise(L, "scene:cancel: callbacks cannot be cancelled while the scene runs");
+    for (std::size_t k = 0; k < s.callbacks.size(); ++k) {
+        if (s.callbacks[k].ref != token) continue;
+        luaL_unref(L, LUA_REGISTRYINDEX, s.callbacks[k].ref);
+        s.callbacks.erase(s.callbacks.begin() + std::ptrdiff_t(k));
+        return 0;
+    }
+    raise(L, "scene:cancel: no callback with token " + std::to_string(token));
 }
 
 // scene:vtk{dir = "out", name = "run", every = 1000}
@@ -709,6 +725,7 @@ void register_scene(lua_State* L) {
                                 {"step", guarded<scene_step>},
                                 {"run", guarded<scene_run>},
                                 {"every", guarded<scene_every>},
+                                {"cancel", guarded<scene_cancel>},
                                 {"vtk", guarded<scene_vtk>},
                                 {"history", guarded<scene_history>},
                                 {"body", guarded<scene_body>},

@@ -110,7 +110,7 @@ function biaxial.shear(opts)
         print(string.format("shear: strain rate %.4g 1/s (inertial number %.3g), about %d steps to %.0f%%", rate,
                             rate * opts.diameter * math.sqrt(opts.density / p0), expected, 100 * final))
     end
-    scene:every(opts.record_every or 500, function() rows[#rows + 1] = state() end)
+    local recorder = scene:every(opts.record_every or 500, function() rows[#rows + 1] = state() end)
     rows[1] = state()
     scene:run{steps = 10 * expected + 1000, check_every = 50,
               ["until"] = function() return state().eps1 >= final end,
@@ -119,6 +119,7 @@ function biaxial.shear(opts)
                   return s.eps1 / final, string.format("eps1 %.2f%%  q %.3g MPa", 100 * s.eps1, s.q / 1e6)
               end}
     rows[#rows + 1] = state()
+    scene:cancel(recorder)
     walls.top:set_velocity(0, 0)
     walls.bottom:set_velocity(0, 0)
     return rows, rate
