@@ -30,3 +30,11 @@ expect(missing_script no_such_file.lua "" fail "cannot open")
 add_test(NAME lua_checkpoint COMMAND grainlab ${lua_dir}/checkpoint.lua dir=${CMAKE_CURRENT_BINARY_DIR}
          WORKING_DIRECTORY ${lua_dir})
 expect(guard_domain guard_domain.lua "" fail "step [0-9]+: body [0-9]+ left the domain at")
+add_test(NAME lua_output_faults COMMAND grainlab ${lua_dir}/output_faults.lua WORKING_DIRECTORY ${lua_dir})
+# The reference hash was recorded with the default (-march=native) build; the
+# sanitizer build targets baseline x86-64, whose arithmetic differs in the
+# last bits, so it has no reference to compare with.
+if(GRAINLAB_NATIVE AND NOT GRAINLAB_SANITIZE)
+  add_test(NAME lua_reference_hash COMMAND grainlab ${lua_dir}/reference_hash.lua WORKING_DIRECTORY ${lua_dir})
+endif()
+add_test(NAME lua_interrupt COMMAND grainlab ${lua_dir}/interrupt.lua exe=${exe} dir=${CMAKE_CURRENT_BINARY_DIR})
