@@ -37,9 +37,24 @@ void BroadPhase::bin(const DiskStore& disks, double cell) {
         ymax = std::max(ymax, d.y);
     }
     if (n == 0) xmin = ymin = xmax = ymax = 0.0;
+    // Bodies near +-1.8e308 can be farther apart than any double: the cell
+    // counts below would come from inf * 0 = NaN (a cast with undefined result,
+    // then a signed overflow in nx_ * ny_).
+    if (!std::isfinite(xmax - xmin) || !std::isfinite(ymax - ymin))
+        throw RunError(message("bodies spread over x in [", xmin, ", ", xmax, "], y in [", ymin, ", ", ymax,
+                               "]: farther apart than the largest double"));
     const double area = (xmax - xmin + cell) * (ymax - ymin + cell);
     const double max_cells = kMaxCellsPerDisk * double(n) + 16.0;
     if (area / (cell * cell) > max_cells) cell = std::sqrt(area / max_cells);
+    // That estimate takes the area with the old cell: for a long thin spread
+    // (a body flung far along a line) it still leaves about dx/cell cells, as
+    // many as 1e16 (bad_alloc) or beyond int64 (an undefined cast). Then take
+    // the cell that bounds the count exactly, the root of
+    // (dx + c)(dy + c) = M c^2, written so that it cannot overflow.
+    const double dx = xmax - xmin, dy = ymax - ymin, sum = dx + dy;
+    if ((dx + cell) * (dy + cell) > 2.0 * max_cells * cell * cell)
+        cell = sum * (1.0 + std::sqrt(1.0 + 4.0 * (max_cells - 1.0) * (dx / sum) * (dy / sum))) /
+               (2.0 * (max_cells - 1.0));
     x0_ = xmin;
     y0_ = ymin;
     inv_cell_ = 1.0 / cell;

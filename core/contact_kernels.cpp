@@ -136,13 +136,15 @@ struct WallContact {
             const Vec2 q = closest_on_segment(W.a, W.b, centre);
             Vec2 delta = q - centre;
             const double d2 = dot(delta, delta);
-            if (d2 >= D.r * D.r) {
+            // At a joint of walls an end-point contact is the joined wall's alone
+            // (duplicate_at_joint: it was counted twice, doubling the stiffness).
+            if (d2 >= D.r * D.r || duplicate_at_joint(*a.walls, pairs[k].wall, q, centre, D.r)) {
                 if constexpr (has(E, kFriction)) shear[k] = 0.0;
                 if constexpr (has(E, kRolling)) rolling[k] = 0.0;
                 if constexpr (has(E, kViscous) && has(E, kTrackEnergy)) {
                     // The last dashpot force's work over the step in which the contact ended
                     // (see the disk-disk kernel).
-                    if (dashpot[k] != 0.0) {
+                    if (dashpot[k] != 0.0 && d2 > 0.0) {
                         const Vec2 vw = W.velocity_at(q);
                         viscous += 0.5 * dt * dot(Vec2{D.vx, D.vy} - vw, delta) / std::sqrt(d2) * dashpot[k];
                     }

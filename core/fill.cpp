@@ -1,5 +1,6 @@
 #include "core/fill.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <array>
 #include <unordered_map>
@@ -58,6 +59,12 @@ std::vector<std::uint32_t> fill_disks(Scene& scene, const FillDef& def) {
             def.xmax - def.xmin);
     require(def.ymax - def.ymin > 2 * def.rmax, where, "region height", "> the largest diameter",
             def.ymax - def.ymin);
+    // The occupancy grid numbers its cells (one diameter or more) with int64,
+    // +-1 around a candidate: an infinite region, or one of ~1e300 diameters,
+    // would overflow that (and give no usable positions anyway).
+    require(std::isfinite(def.xmin) && std::isfinite(def.ymin) && (def.xmax - def.xmin) / def.rmax < 1e15 &&
+                (def.ymax - def.ymin) / def.rmax < 1e15,
+            where, "region", "finite and less than 1e15 radii across", std::max(def.xmax - def.xmin, def.ymax - def.ymin));
     require(def.material < scene.materials().size(), where, "material", "an existing material", def.material);
 
     double rbig = def.rmax;
@@ -88,7 +95,9 @@ std::vector<std::uint32_t> fill_disks(Scene& scene, const FillDef& def) {
     Random rng(def.seed);
     const std::size_t attempts = def.max_attempts ? def.max_attempts : 100000;
     std::vector<std::uint32_t> ids;
-    ids.reserve(def.count);
+    // The count is the caller's: an absurd one must end in "placed only N of
+    // count" below, not in the allocator (std::bad_alloc, an ASan abort).
+    ids.reserve(std::min<std::size_t>(def.count, 1u << 16));
     std::vector<std::pair<Vec2, double>> placed_members;
     for (std::size_t n = 0; n < def.count; ++n) {
         const double size = rng.uniform(def.rmin, def.rmax);

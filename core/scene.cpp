@@ -145,7 +145,10 @@ std::uint32_t Scene::add_clump(const ClumpDef& def) {
     cs.inertia.push_back(inertia);
     cs.inv_mass.push_back(1.0 / mass);
     cs.inv_inertia.push_back(1.0 / inertia);
-    if (!cs.applied.empty()) cs.applied.push_back({});
+    // Once a load is applied (disks_.applied is then in use) every clump needs a
+    // row, including those added later: the table may have been sized 0 when
+    // the first load went on a disk, and the integrator reads it for each clump.
+    if (!cs.applied.empty() || !disks_.applied.empty()) cs.applied.resize(cs.id.size());
     if (cs.first.empty()) cs.first.push_back(0);
     for (const MemberDisk& m : t.members) {
         cs.member_row.push_back(static_cast<std::uint32_t>(disks_.size()));
@@ -332,7 +335,9 @@ std::size_t Scene::contact_count() const {
     for (const WallPair& p : wall_pairs_.pairs) {
         const DiskKin& d = disks_.kin[p.disk];
         const Vec2 q = closest_on_segment(walls_[p.wall].a, walls_[p.wall].b, {d.x, d.y});
-        n += dot(q - Vec2{d.x, d.y}, q - Vec2{d.x, d.y}) < d.r * d.r;
+        // As the contact kernel: at a joint of walls, an end-point contact is counted once.
+        n += dot(q - Vec2{d.x, d.y}, q - Vec2{d.x, d.y}) < d.r * d.r &&
+             !duplicate_at_joint(walls_, p.wall, q, {d.x, d.y}, d.r);
     }
     return n;
 }
@@ -359,6 +364,8 @@ std::vector<ContactInfo> Scene::contacts() const {
         const Vec2 q = closest_on_segment(w.a, w.b, ca);
         const double d = norm(q - ca), overlap = a.r - d;
         if (overlap <= 0 || d <= 0) continue;
+        // As the contact kernel: at a joint of walls, an end-point contact is counted once.
+        if (duplicate_at_joint(walls_, p.wall, q, ca, a.r)) continue;
         const Vec2 n = (1.0 / d) * (q - ca);
         const double kn = materials_.pair(a.mat, w.mat).kn;
         out.push_back({disks_.id[p.disk], -1 - std::int64_t(w.id), ca + (a.r - 0.5 * overlap) * n, n, ca, q,

@@ -30,7 +30,11 @@ struct SceneSettings {
     double dt_safety = 0.8;      // automatic step = safety * critical (Gershgorin) bound
     double skin = -1.0;          // Verlet skin [m]; < 0: 0.2 x mean radius at the first step
     bool track_energy = false;
-    // Bodies must stay inside {xmin, ymin, xmax, ymax}; checked at each pair-list build.
+    // Bodies must stay inside {xmin, ymin, xmax, ymax}; checked at each pair-list
+    // build. Unset: the first build sets it to the scene's extent (bodies and
+    // walls) enlarged 1000 times plus 10 m, which no physical run leaves but a
+    // blow-up (above the critical step: bodies fly off, values stay finite)
+    // leaves within a few steps.
     std::optional<std::array<double, 4>> domain;
 };
 
@@ -152,7 +156,7 @@ private:
     void choose_step();
     void advance_walls(EnergyStep& e);
     [[noreturn]] void report_bad_state() const;
-    void check_domain() const;
+    void check_domain();
     void begin_energy_tracking();
 
     SceneSettings settings_;

@@ -63,8 +63,20 @@ void Scene::report_bad_state() const {
     throw RunError(message("step ", step_count_ + 1, ": a non-finite state (body not found)"));
 }
 
-void Scene::check_domain() const {
-    if (!settings_.domain) return;
+void Scene::check_domain() {
+    if (!settings_.domain) {
+        double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+        auto grow = [&](double x, double y) {
+            x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+        };
+        for (const DiskKin& d : disks_.kin) grow(d.x, d.y);
+        for (const Wall& w : walls_) grow(w.a.x, w.a.y), grow(w.b.x, w.b.y);
+        if (!(x1 >= x0) || !(y1 >= y0)) return;   // nothing in the scene yet (or not finite: the broad phase says so)
+        const double margin = 1000.0 * std::max(x1 - x0, y1 - y0) + 10.0;
+        if (!std::isfinite(margin)) return;
+        settings_.domain = std::array<double, 4>{x0 - margin, y0 - margin, x1 + margin, y1 + margin};
+        return;
+    }
     const auto& box = *settings_.domain;
     for (std::size_t k = 0; k < disks_.size(); ++k) {
         const DiskKin& d = disks_.kin[k];
@@ -125,10 +137,19 @@ bool Scene::needs_rebuild(double max_disk_d2) const {
 
 void Scene::advance_walls(EnergyStep& e) {
     for (Wall& w : walls_) {
-        if (!w.moving()) continue;
         // The bodies push the wall with (force, moment); the wall does the opposite work on them.
-        e.wall_work -= (dot(w.force, w.velocity) + w.moment * w.omega) * dt_;
-        w.advance(dt_);
+        // Trapezoid rule, the one under which leapfrog conserves kinetic + elastic energy: a step's
+        // work is the mean of the forces at its two ends times the wall's displacement, so this
+        // step's force is booked with the mean of the last displacement and this one. (The force
+        // times this step's displacement alone missed sum (F_n+1 - F_n).dx_n / 2: only end terms
+        // for a wall at constant velocity, but 3% of the work of a servo wall, which brakes as its
+        // force grows, in tests/core/test_hard_cases.cpp, case 6.)
+        const Vec2 shift = dt_ * w.velocity;
+        const double turn = dt_ * w.omega;
+        e.wall_work -= dot(w.force, 0.5 * (w.last_shift + shift)) + w.moment * 0.5 * (w.last_turn + turn);
+        w.last_shift = shift;
+        w.last_turn = turn;
+        if (w.moving()) w.advance(dt_);
     }
 }
 

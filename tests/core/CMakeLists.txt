@@ -13,6 +13,7 @@ add_executable(test_core
   test_determinism.cpp
   test_energy.cpp
   test_fill.cpp
+  test_hard_cases.cpp
   test_invariance.cpp
   test_momentum.cpp
   test_rolling.cpp
