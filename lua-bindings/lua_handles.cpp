@@ -14,7 +14,17 @@ Session& check_session(lua_State* L, int index, const char* where) {
 }
 
 Handle& check_handle(lua_State* L, int index, const char* type, const char* where) {
-    return *static_cast<Handle*>(check_udata(L, index, type, where));
+    index = lua_absindex(L, index);
+    auto* h = static_cast<Handle*>(check_udata(L, index, type, where));
+    // The handle's scene (its user value) may already be finalized, its Session
+    // deleted: Lua runs finalizers in the reverse order of creation, so an
+    // object older than the scene can use the handle in its __gc (at lua_close
+    // every finalizer runs).
+    lua_getiuservalue(L, index, 1);
+    const auto* box = static_cast<const SceneBox*>(lua_touserdata(L, -1));
+    lua_pop(L, 1);
+    if (!box || box->session != h->session) raise(L, std::string(where) + ": the scene was closed");
+    return *h;
 }
 
 void push_handle(lua_State* L, int scene_index, const char* type, std::uint32_t id) {
@@ -205,8 +215,12 @@ int wall_set_velocity(lua_State* L) {
 // wall:set_omega(w [, {px, py}]): angular velocity about the pivot (moved if given).
 int wall_set_omega(lua_State* L) {
     const double w = finite_arg(L, 2, "wall:set_omega", "omega");
+    // The pivot first: to_vec2 may run Lua (an __index) that adds walls and so
+    // moves the Wall a reference taken before would point at.
+    const bool has_pivot = !lua_isnoneornil(L, 3);
+    const Vec2 pivot = has_pivot ? to_vec2(L, 3, "wall:set_omega: pivot") : Vec2{};
     Wall& target = wall(L, "wall:set_omega");
-    if (!lua_isnoneornil(L, 3)) target.pivot = to_vec2(L, 3, "wall:set_omega: pivot");
+    if (has_pivot) target.pivot = pivot;
     target.omega = w;
     return 0;
 }

@@ -37,6 +37,24 @@ namespace {
 
 Session& self(lua_State* L, const char* where) { return check_session(L, 1, where); }
 
+// For destructors that release registry references: the caller's thread may
+// be a coroutine, collected before the scene; the main thread lives as long as
+// the state.
+lua_State* main_thread(lua_State* L) {
+    lua_rawgeti(L, LUA_REGISTRYINDEX, LUA_RIDX_MAINTHREAD);
+    lua_State* main = lua_tothread(L, -1);
+    lua_pop(L, 1);
+    return main;
+}
+
+// The scene's observers, for a method that adds or closes them: refused from a
+// history column, i.e. while observe_now() walks them (Session::observing).
+Session& self_outputs(lua_State* L, const char* where) {
+    Session& s = check_session(L, 1, where);
+    if (s.observing) raise(L, std::string(where) + ": outputs cannot be added or closed from a history column");
+    return s;
+}
+
 std::uint32_t material_arg(lua_State* L, Options& o, Session& s) {
     if (o.push("material") == LUA_TNIL) {
         lua_pop(L, 1);
@@ -290,7 +308,7 @@ int scene_checkpoint(lua_State* L) {
 // scene:autosave{file =, every = 100000}: a checkpoint every N steps, at the
 // end of each run, and when the run is interrupted (SIGINT, SIGTERM).
 int scene_autosave(lua_State* L) {
-    Session& s = self(L, "scene:autosave");
+    Session& s = self_outputs(L, "scene:autosave");
     Options o(L, 2, "scene:autosave");
     const std::string file = o.string("file", "checkpoint.h5");
     const std::int64_t every = o.integer("every", 100000);
@@ -434,20 +452,24 @@ int scene_run(lua_State* L) {
     const std::int64_t every = o.integer("check_every", 100);
     require(every > 0, "scene:run", "check_every", "> 0", every);
     r.check_every = std::uint64_t(every);
-    if (o.push("until") != LUA_TNIL) {
-        luaL_checktype(L, -1, LUA_TFUNCTION);
-        r.until_ref = luaL_ref(L, LUA_REGISTRYINDEX);
-    } else {
-        lua_pop(L, 1);
-    }
-    if (o.push("progress") != LUA_TNIL) {
-        luaL_checktype(L, -1, LUA_TFUNCTION);
-        r.progress_ref = luaL_ref(L, LUA_REGISTRYINDEX);
-    } else {
-        lua_pop(L, 1);
-    }
+    // The functions stay on the stack until every check has passed: a registry
+    // reference taken before an error would never be released.
+    const int until_index = o.push("until") != LUA_TNIL ? lua_gettop(L) : 0;
+    if (until_index && !lua_isfunction(L, until_index))
+        raise(L, std::string("scene:run: until must be a function, got ") + luaL_typename(L, until_index));
+    const int progress_index = o.push("progress") != LUA_TNIL ? lua_gettop(L) : 0;
+    if (progress_index && !lua_isfunction(L, progress_index))
+        raise(L, std::string("scene:run: progress must be a function, got ") + luaL_typename(L, progress_index));
     o.done();
-    if (r.steps == 0 && r.until_ref == LUA_NOREF) raise(L, "scene:run: give steps, until, or both");
+    if (r.steps == 0 && !until_index) raise(L, "scene:run: give steps, until, or both");
+    if (until_index) {
+        lua_pushvalue(L, until_index);
+        r.until_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+    }
+    if (progress_index) {
+        lua_pushvalue(L, progress_index);
+        r.progress_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+    }
     struct Unref {
         lua_State* L;
         int ref;
@@ -486,7 +508,7 @@ int scene_cancel(lua_State* L) {
 
 // scene:vtk{dir = "out", name = "run", every = 1000}
 int scene_vtk(lua_State* L) {
-    Session& s = self(L, "scene:vtk");
+    Session& s = self_outputs(L, "scene:vtk");
     Options o(L, 2, "scene:vtk");
     const std::string dir = o.string("dir", "out");
     const std::string name = o.string("name", "grainlab");
@@ -501,12 +523,21 @@ int scene_vtk(lua_State* L) {
 
 // scene:history{file = "out/run.h5", every = 100, columns = {name = function, ...}}
 int scene_history(lua_State* L) {
-    Session& s = self(L, "scene:history");
+    Session& s = self_outputs(L, "scene:history");
     Options o(L, 2, "scene:history");
     const std::string file = o.string("file", "history.h5");
     const std::int64_t every = o.integer("every", 100);
     require(every > 0, "scene:history", "every", "> 0", every);
     std::vector<HistoryColumn> columns = builtin_columns(s.scene);
+    // References of the Lua columns, released again if anything below raises
+    // (a bad option, an unwritable file); the observer owns them once made.
+    struct Refs {
+        lua_State* L;
+        std::vector<int> refs;
+        ~Refs() {
+            for (int ref : refs) luaL_unref(L, LUA_REGISTRYINDEX, ref);
+        }
+    } refs{L, {}};
     if (o.push("columns") != LUA_TNIL) {
         luaL_checktype(L, -1, LUA_TTABLE);
         // Sorted by name so the column order does not depend on table iteration.
@@ -524,11 +555,13 @@ int scene_history(lua_State* L) {
                 if (c.name == n) raise(L, "scene:history: column '" + n + "' is built in");
             lua_getfield(L, -1, n.c_str());
             columns.push_back({n, nullptr, luaL_ref(L, LUA_REGISTRYINDEX)});
+            refs.refs.push_back(columns.back().lua_ref);
         }
     }
     lua_pop(L, 1);
     o.done();
-    auto obs = std::make_unique<HistoryObserver>(std::uint64_t(every), file, std::move(columns), s.scene);
+    auto obs = std::make_unique<HistoryObserver>(main_thread(L), std::uint64_t(every), file, std::move(columns), s.scene);
+    refs.refs.clear();
     obs->next = s.scene.steps();
     s.observers.push_back(std::move(obs));
     return 0;
@@ -661,7 +694,7 @@ int scene_profile(lua_State* L) {
 
 // scene:close(): flush and close every observer now (also done by the GC).
 int scene_close(lua_State* L) {
-    Session& s = self(L, "scene:close");
+    Session& s = self_outputs(L, "scene:close");
     observe_now(L, s, true);
     for (auto& o : s.observers) o->close();
     s.observers.clear();
@@ -681,7 +714,7 @@ int restore_scene(lua_State* L) {
     box->session = nullptr;
     luaL_setmetatable(L, kSceneType);
     box->session = new Session(std::move(*scene));
-    box->session->L = L;
+    box->session->L = main_thread(L);
     lua_createtable(L, 0, int(a.user_numbers.size() + a.user_texts.size()));
     for (const auto& [k, v] : a.user_numbers) {
         lua_pushnumber(L, v);
@@ -700,7 +733,7 @@ int new_scene(lua_State* L) {
     box->session = nullptr;
     luaL_setmetatable(L, kSceneType);
     box->session = new Session(settings);
-    box->session->L = L;
+    box->session->L = main_thread(L);
     return 1;
 }
 

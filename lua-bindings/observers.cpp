@@ -64,9 +64,9 @@ std::vector<std::string> HistoryObserver::names(const std::vector<HistoryColumn>
     return out;
 }
 
-HistoryObserver::HistoryObserver(std::uint64_t every, const std::string& path, std::vector<HistoryColumn> columns,
-                                 const Scene&)
-    : Observer(every), columns_(std::move(columns)), file_(path, names(columns_)) {}
+HistoryObserver::HistoryObserver(lua_State* L, std::uint64_t every, const std::string& path,
+                                 std::vector<HistoryColumn> columns, const Scene&)
+    : Observer(every), columns_(std::move(columns)), file_(path, names(columns_)), L_(L) {}
 
 HistoryObserver::~HistoryObserver() {
     if (L_)
@@ -77,7 +77,6 @@ HistoryObserver::~HistoryObserver() {
 void HistoryObserver::close() { file_.close(); }
 
 void HistoryObserver::observe(lua_State* L, Session& s) {
-    L_ = L;
     const ContactCounts counts = contact_counts(s.scene);
     const RowContext context{s.scene, counts.disk_disk, counts.disk_wall};
     row_.clear();

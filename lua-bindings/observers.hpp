@@ -47,7 +47,9 @@ struct HistoryColumn {
 
 class HistoryObserver : public Observer {
 public:
-    HistoryObserver(std::uint64_t every, const std::string& path, std::vector<HistoryColumn> columns,
+    // Owns the registry references of the Lua columns (released with L, even
+    // if no row was ever recorded).
+    HistoryObserver(lua_State* L, std::uint64_t every, const std::string& path, std::vector<HistoryColumn> columns,
                     const Scene& scene);
     ~HistoryObserver() override;
     void observe(lua_State* L, Session& s) override;

@@ -42,6 +42,13 @@ bool interrupted() { return g_signal != 0; }
 int interrupt_signal() { return g_signal; }
 
 void observe_now(lua_State* L, Session& s, bool force) {
+    // Session::observing: a history column must not change s.observers under this loop.
+    struct Observing {
+        Session& s;
+        bool was;
+        ~Observing() { s.observing = was; }
+    } observing{s, s.observing};
+    s.observing = true;
     const std::uint64_t now = s.scene.steps();
     for (auto& o : s.observers) {
         if ((now >= o->next || force) && o->last != now) {
@@ -53,7 +60,7 @@ void observe_now(lua_State* L, Session& s, bool force) {
 }
 
 std::uint64_t run(lua_State* L, Session& s, const RunRequest& request) {
-    if (s.running) raise(L, "scene:run: the scene is already running (called from a callback?)");
+    if (s.running || s.observing) raise(L, "scene:run: the scene is already running (called from a callback?)");
     RunningFlag flag(s);
     Scene& scene = s.scene;
     const std::uint64_t first = scene.steps();

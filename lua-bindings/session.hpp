@@ -45,6 +45,10 @@ struct Session {
     std::vector<Callback> callbacks;
     std::vector<std::unique_ptr<Observer>> observers;
     bool running = false;     // inside run() or a callback: stepping again is refused
+    // Inside observe_now(), whose history columns are Lua functions: adding,
+    // closing or re-running observers from there would change the vector the
+    // loop walks (or destroy the observer being called), so it is refused.
+    bool observing = false;
     lua_State* L = nullptr;
 };
 
