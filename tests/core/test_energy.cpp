@@ -69,7 +69,11 @@ TEST(Energy, LedgerSnapshotMatchesIndependentSums) {
     SceneSettings set;
     set.track_energy = true;
     Scene s = gas_box(set, smooth(), smooth(), 300, 1.0, 12);
+    // A snapshot with contacts in it: in a dilute gas that depends on the
+    // build's arithmetic (the sanitizer build has none at step 3000), so step on
+    // until there are some.
     s.step(3000);
+    for (int tries = 0; tries < 1000 && brute_force_contacts(s).size() < 3; ++tries) s.step(10);
     const std::vector<DiskKin> before = s.disks().kin;   // by row; matched by id below
     const std::vector<std::uint32_t> before_ids = s.disks().id;
     double elastic = 0.0;

@@ -7,9 +7,17 @@
 --
 --   grainlab tests/fuzz/fuzz_api.lua seed=1 calls=3000 dir=/tmp/fuzz
 --
--- `dir` receives the VTK frames and HDF5 histories; run it from a scratch
--- directory too, since calls with default paths ("out", "history.h5") write
--- into the working directory.
+-- `dir` receives the VTK frames, HDF5 histories and checkpoints; run it from
+-- a scratch directory too, since calls with default paths ("out",
+-- "history.h5", "checkpoint.h5") write into the working directory.
+-- verbose=true prints the actions taken, show_errors=true every distinct
+-- error message, trace=true each action on stderr (and a Lua traceback when
+-- one takes more than 3 s: how to find where a new crash or hang starts).
+--
+-- What keeps thousands of calls fast: at most 6 scenes and 50 bodies per
+-- scene, steps in batches of at most 20, runs without a step limit only with
+-- an `until` that says stop after a few checks, and a cap on the outputs that
+-- can really be written (the others go to paths that cannot be).
 local p = grainlab.params{seed = 1, calls = 3000, dir = "fuzz-out", verbose = false, trace = false, show_errors = false}
 local seed = math.tointeger(p.seed) or error("fuzz: seed must be an integer")
 local budget = math.tointeger(p.calls) or error("fuzz: calls must be an integer")
@@ -871,6 +879,111 @@ while stats.calls < budget do
 end
 local fuzz_calls, fuzz_errors = stats.calls, stats.errors
 if p.trace then io.stderr:write("fuzz loop done; final checks\n") end
+
+-- ---------------------------------------------------------------------------
+-- Probes: the crashes this fuzzer found, each once on purpose, so that they
+-- stay covered whatever path the random calls take.
+local function expect_error(what, text, f, ...)
+    local ok, e = call(f, ...)
+    if ok or not tostring(e):find(text, 1, true) then
+        violation(string.format("probe %s: expected an error with '%s', got %s", what, text, tostring(e)))
+    end
+end
+local function expect_ok(what, f, ...)
+    local ok, e = call(f, ...)
+    if not ok then violation(string.format("probe %s: %s", what, tostring(e))) end
+end
+local function probe_scene()
+    local s = grainlab.scene{}
+    s:material{}
+    return s, s:disk{x = 0, y = 0, radius = 1e-3}
+end
+do
+    -- A history column that adds or closes outputs, or steps: the observer
+    -- loop it runs in must not change under it (was a use after free).
+    local s = probe_scene()
+    local tried = 0
+    s:history{file = dir .. "/probe.h5", every = 1, columns = {c = function()
+        tried = tried + 1
+        expect_error("vtk from a column", "history column", s.vtk, s, {dir = dir .. "/probe-vtk"})
+        expect_error("history from a column", "history column", s.history, s, {file = dir .. "/probe2.h5"})
+        expect_error("close from a column", "history column", s.close, s)
+        expect_error("step from a column", "already running", s.step, s, 1)
+        return tried
+    end}}
+    expect_ok("stepping with that column", s.step, s, 3)
+    expect_ok("closing with that column", s.close, s)   -- its last row calls the column, not running
+    if tried < 4 then violation("probe: the history column ran " .. tried .. " times") end
+
+    -- A load applied to a disk, then clumps added: every clump has a load row
+    -- (was a null dereference in the clump integrator).
+    local s2, d2 = probe_scene()
+    d2:apply{fx = 1e-3}
+    local t = s2:clump_template{delta = 1.1}
+    for k = 1, 3 do s2:clump{template = t, x = 0.01 * k, y = 0, radius = 1e-3} end
+    expect_ok("applied load, then clumps", s2.step, s2, 3)
+
+    -- wall:set_omega's pivot read by an __index that adds walls (the wall
+    -- reference was taken before, and the walls moved).
+    local w = s2:wall{from = {-1, -1}, to = {1, -1}}
+    local pivot = setmetatable({}, {__index = function()
+        for k = 1, 40 do s2:wall{from = {-1, k}, to = {1, k}} end
+        return 0.5
+    end})
+    expect_ok("set_omega with a pivot that adds walls", w.set_omega, w, 0.1, pivot)
+
+    -- Fills with absurd counts or regions (bad_alloc / ASan abort; signed
+    -- overflow in the occupancy grid).
+    expect_error("fill count 2^40", "placed only", s2.fill, s2, {region = {0, 0, 5e-3, 5e-3}, count = 2 ^ 40,
+                                                                   radius = 1e-3})
+    expect_error("fill infinite region", "region", s2.fill, s2, {region = {-INF, 0, INF, 1}, count = 3,
+                                                                   radius = 1e-3})
+    expect_error("fill 1e300 region", "region", s2.fill, s2, {region = {-1e300, 0, 1e300, 1}, count = 3,
+                                                                radius = 1e-3})
+
+    -- Bodies farther apart than any double, and one flung far along a line
+    -- (a NaN cell count and a signed overflow; a grid of 1e16 cells).
+    local s3 = probe_scene()
+    s3:disk{x = MAXD, y = MAXD, radius = 1e-3}
+    s3:disk{x = -MAXD, y = -MAXD, radius = 1e-3}
+    expect_error("bodies at +-1.8e308", "farther apart", s3.step, s3, 1)
+    local s4, d4 = probe_scene()
+    for k = 1, 5 do s4:disk{x = 0.003 * k, y = 0, radius = 1e-3} end
+    d4:set_position(1e16, 0)
+    call(s4.step, s4, 1)   -- stops on the default domain, or steps: either way no huge grid
+
+    -- A finalizer older than a scene uses a handle after the scene's own
+    -- finalizer deleted its state (was a use after free).
+    local result
+    local holder = setmetatable({}, {__gc = function(o) result = table.pack(pcall(o.d.position, o.d)) end})
+    do
+        local s5 = grainlab.scene{}
+        s5:material{}
+        holder.d = s5:disk{x = 0, y = 0, radius = 1e-3}
+    end
+    holder = nil
+    collectgarbage()
+    collectgarbage()
+    if not result or result[1] or not tostring(result[2]):find("scene was closed", 1, true) then
+        violation("probe finalizer order: " .. (result and tostring(result[2]) or "finalizer did not run"))
+    end
+
+    -- A scene and a history made inside a coroutine that is collected first:
+    -- their registry references are released through the main thread (was a
+    -- use of the dead coroutine's state).
+    local co = coroutine.create(function()
+        local s6 = grainlab.scene{}
+        s6:material{}
+        s6:every(5, function() end)
+        s6:history{file = dir .. "/probe-co.h5", columns = {a = function() return 1 end}}
+        s6:step(2)
+    end)
+    local ok, e = coroutine.resume(co)
+    if not ok then violation("probe coroutine: " .. tostring(e)) end
+    co = nil
+    collectgarbage()
+    collectgarbage()
+end
 
 -- ---------------------------------------------------------------------------
 -- After the fuzz: memory stays bounded over many cheap calls, successful or
