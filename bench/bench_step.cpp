@@ -35,23 +35,13 @@ Packing& packing(std::size_t count, Law law) {
     return it->second;
 }
 
-void run(benchmark::State& state, Law law) {
-    const auto count = static_cast<std::size_t>(state.range(0));
-    Packing& p = packing(count, law);
-    grainlab::Scene& s = *p.scene;
-    const std::uint64_t steps_per_iteration = 100;
-    const grainlab::StageTimes t0 = s.stage_times();
-    const auto rebuilds0 = t0.rebuilds;
-    std::uint64_t steps = 0;
-    for (auto _ : state) {
-        s.step(steps_per_iteration);
-        steps += steps_per_iteration;
-    }
+// The counters every case reports (the CSV needs the same set in each row).
+void report(benchmark::State& state, const grainlab::Scene& s, std::uint64_t steps, const grainlab::StageTimes& t0) {
     // Per body (disk or clump); per member disk as well for clumps.
     const double particle_steps = double(steps) * double(s.body_count());
-    state.counters["disks_per_body"] = double(s.disks().size()) / double(s.body_count());
     state.counters["ns_per_particle_step"] =
         benchmark::Counter(particle_steps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    state.counters["disks_per_body"] = double(s.disks().size()) / double(s.body_count());
     state.counters["contacts_per_body"] = double(s.contact_count()) / double(s.body_count());
     state.counters["pairs_per_disk"] = double(s.disk_pairs().size()) / double(s.disks().size());
     const grainlab::StageTimes& t1 = s.stage_times();
@@ -59,7 +49,20 @@ void run(benchmark::State& state, Law law) {
                          (t1.integrate - t0.integrate) + (t1.walls - t0.walls);
     state.counters["broad_phase_share"] = (t1.broad_phase - t0.broad_phase) / total;
     state.counters["contact_share"] = (t1.contacts - t0.contacts) / total;
-    state.counters["steps_per_rebuild"] = double(steps) / double(std::max<std::uint64_t>(1, s.stage_times().rebuilds - rebuilds0));
+    state.counters["steps_per_rebuild"] = double(steps) / double(std::max<std::uint64_t>(1, t1.rebuilds - t0.rebuilds));
+}
+
+void run(benchmark::State& state, Law law) {
+    const auto count = static_cast<std::size_t>(state.range(0));
+    Packing& p = packing(count, law);
+    grainlab::Scene& s = *p.scene;
+    const grainlab::StageTimes t0 = s.stage_times();
+    std::uint64_t steps = 0;
+    for (auto _ : state) {
+        s.step(100);
+        steps += 100;
+    }
+    report(state, s, steps, t0);
 }
 
 // Effect costs on one packing: each variant copies the settled frictional
@@ -77,13 +80,13 @@ void effect(benchmark::State& state, Effect e) {
     if (e == Effect::energy) s.set_track_energy(true);
     if (e == Effect::gravity) s.set_gravity({0.0, -9.81});
     s.step(10);   // the rebuild that the material change asks for, outside the timing
+    const grainlab::StageTimes t0 = s.stage_times();
     std::uint64_t steps = 0;
     for (auto _ : state) {
         s.step(100);
         steps += 100;
     }
-    state.counters["ns_per_particle_step"] = benchmark::Counter(
-        double(steps) * double(s.body_count()) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    report(state, s, steps, t0);
 }
 
 void frictionless(benchmark::State& state) { run(state, Law::frictionless); }
