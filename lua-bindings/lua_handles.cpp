@@ -129,12 +129,7 @@ int disk_set_position(lua_State* L) {
 
 // disk:fix{x = true, y = false, rotation = true}: hold those degrees of freedom.
 int disk_fix(lua_State* L) {
-    Options o(L, 2, "disk:fix");
-    std::uint32_t f = 0;
-    if (o.boolean("x", false)) f |= kFixX;
-    if (o.boolean("y", false)) f |= kFixY;
-    if (o.boolean("rotation", false)) f |= kFixRotation;
-    o.done();
+    const std::uint32_t f = read_fixity(L, 2, "disk:fix");
     disk(L, "disk:fix").fixity = f;
     return 0;
 }

@@ -23,6 +23,14 @@ Session::~Session() {
         for (const Callback& c : callbacks) luaL_unref(L, LUA_REGISTRYINDEX, c.ref);
 }
 
+std::uint32_t read_fixity(lua_State* L, int index, const std::string& where) {
+    Options f(L, index, where);
+    const std::uint32_t bits = (f.boolean("x", false) ? kFixX : 0u) | (f.boolean("y", false) ? kFixY : 0u) |
+                               (f.boolean("rotation", false) ? kFixRotation : 0u);
+    f.done();
+    return bits;
+}
+
 void read_material(Options& o, Material& m) {
     m.density = o.number("density", m.density);
     m.kn = o.number("kn", m.kn);
@@ -124,12 +132,7 @@ int scene_disk(lua_State* L) {
     d.vy = o.number("vy", 0.0);
     d.omega = o.number("omega", 0.0);
     d.material = material_arg(L, o, s);
-    if (o.push("fix") != LUA_TNIL) {
-        Options f(L, -1, "scene:disk: fix");
-        d.fixity = (f.boolean("x", false) ? kFixX : 0u) | (f.boolean("y", false) ? kFixY : 0u) |
-                   (f.boolean("rotation", false) ? kFixRotation : 0u);
-        f.done();
-    }
+    if (o.push("fix") != LUA_TNIL) d.fixity = read_fixity(L, -1, "scene:disk: fix");
     lua_pop(L, 1);
     o.done();
     push_handle(L, 1, kDiskType, s.scene.add_disk(d));
@@ -201,12 +204,7 @@ int scene_clump(lua_State* L) {
     d.vy = o.number("vy", 0.0);
     d.omega = o.number("omega", 0.0);
     d.material = material_arg(L, o, s);
-    if (o.push("fix") != LUA_TNIL) {
-        Options f(L, -1, "scene:clump: fix");
-        d.fixity = (f.boolean("x", false) ? kFixX : 0u) | (f.boolean("y", false) ? kFixY : 0u) |
-                   (f.boolean("rotation", false) ? kFixRotation : 0u);
-        f.done();
-    }
+    if (o.push("fix") != LUA_TNIL) d.fixity = read_fixity(L, -1, "scene:clump: fix");
     lua_pop(L, 1);
     o.done();
     push_handle(L, 1, kClumpType, s.scene.add_clump(d));

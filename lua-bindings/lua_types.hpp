@@ -6,6 +6,7 @@
 #include <lua.hpp>
 
 #include <cstdint>
+#include <string>
 
 #include "core/material.hpp"
 #include "lua-bindings/lua_util.hpp"
@@ -38,6 +39,9 @@ void push_handle(lua_State* L, int scene_index, const char* type, std::uint32_t 
 
 void register_scene(lua_State* L);     // metatable of grainlab.Scene, and grainlab.scene
 void register_handles(lua_State* L);   // metatables of Disk, Wall, Material
+// Reads a table {x = bool, y = bool, rotation = bool} at `index` into Fixity bits.
+std::uint32_t read_fixity(lua_State* L, int index, const std::string& where);
+
 // Reads the material options present in `o` into `m` (absent ones keep m's values).
 void read_material(Options& o, Material& m);
 
