@@ -20,6 +20,9 @@ option(GRAINLAB_BENCH "Build the benchmarks" ON)
 add_library(grainlab_warnings INTERFACE)
 target_compile_options(grainlab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                        $<$<BOOL:${GRAINLAB_WERROR}>:-Werror>)
+# Nothing reads errno after a math call; without this every sqrt in a contact
+# kernel carries a branch to the library call that would set it.
+add_compile_options(-fno-math-errno)
 if(GRAINLAB_NATIVE AND NOT GRAINLAB_SANITIZE)
   add_compile_options(-march=native)
 endif()

@@ -7,6 +7,8 @@
 // normal force fn >= 0 (elastic part) pushes i along -n.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "core/contacts.hpp"
@@ -53,15 +55,17 @@ WallContactFn wall_contact_kernel(unsigned effects);
 // (sign * s_old + cap) (|s_trial| - cap) / (2 ks). (It equals cap (|s_trial| -
 // cap) / ks only in steady sliding, s_old = s_new; using that always left an
 // O(dt) error, e.g. 15% of the friction loss in oblique collisions at w dt = 0.1.)
+//
+// Branch-free: the sign of the shear force is as good as random from contact
+// to contact, and a branch on it mispredicted about every other contact (a
+// quarter of the frictional kernel's time). The clamp is min/max, and the slip
+// work is multiplied by max(|s_trial| - cap, 0), which adds exactly zero to
+// the sum while the contact sticks.
 inline double shear_update(double s, double ks, double vt, double dt, double cap, double& slip_energy) {
-    const double s_old = s;
-    s -= ks * vt * dt;
-    const double mag = s < 0 ? -s : s;
-    if (mag > cap) {
-        slip_energy += ((s < 0 ? -s_old : s_old) + cap) * (mag - cap) / (2.0 * ks);
-        s = s < 0 ? -cap : cap;
-    }
-    return s;
+    const double trial = s - ks * vt * dt;
+    const double excess = std::max(std::fabs(trial) - cap, 0.0);
+    slip_energy += (std::copysign(1.0, trial) * s + cap) * excess / (2.0 * ks);
+    return std::min(std::max(trial, -cap), cap);
 }
 
 }  // namespace grainlab

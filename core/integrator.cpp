@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "core/effects.hpp"
 
@@ -12,7 +14,18 @@ namespace {
 // Integrator variants use their own 5-bit index (see index_of below).
 enum : unsigned { kIEnergy = 1, kIDamping = 2, kIGravity = 4, kIFixity = 8, kIApplied = 16 };
 
-inline double sign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
+// sign(v) in {-1, 0, 1}, on the bits: the sign of a velocity is as good as
+// random from body to body, and GCC turns every comparison form of this into
+// branches (three mispredictions a disk were a third of the integrator's time).
+inline double sign(double v) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    const std::uint64_t nonzero = std::uint64_t((bits << 1) != 0);   // +0 and -0 have no sign
+    const std::uint64_t out = (bits & 0x8000000000000000ull) | (0x3ff0000000000000ull & (0 - nonzero));
+    double r;
+    std::memcpy(&r, &out, sizeof r);
+    return r;
+}
 
 struct Sums {
     double ke = 0.0, pe = 0.0, damp = 0.0, work = 0.0;
@@ -96,23 +109,30 @@ template <unsigned I>
 struct DiskLeapfrog {
     static double run(const IntegratorArgs& a) {
         DiskStore& s = *a.disks;
-        DiskKin* kin = s.kin.data();
-        Load* load = s.load.data();
-        const Vec2* ref = s.ref.data();
+        // Every array through its own restrict pointer, and the disk in locals:
+        // otherwise each store into one array forces reloads from the others.
+        DiskKin* __restrict kin = s.kin.data();
+        Load* __restrict load = s.load.data();
+        const Vec2* __restrict ref = s.ref.data();
+        double* __restrict angle = s.angle.data();
+        const double* __restrict inv_mass = s.inv_mass.data();
+        const double* __restrict inv_inertia = s.inv_inertia.data();
+        const Load* __restrict applied = (I & kIApplied) != 0 ? s.applied.data() : nullptr;
         // `poison` stays 0 while every value is finite and becomes NaN otherwise
         // (0 * inf and 0 * NaN are NaN): a free check that survives std::max.
         double max_d2 = 0.0, poison = 0.0;
         Sums sums;
         for (std::size_t k = 0; k < a.free_disks; ++k) {
-            DiskKin& d = kin[k];
+            DiskKin d = kin[k];
             const Load f = load[k];
             load[k] = Load{};
-            const Load* applied = (I & kIApplied) != 0 ? &s.applied[k] : nullptr;
-            advance<I>(d.x, d.y, d.vx, d.vy, d.w, s.angle[k], f, applied, d.m, s.inv_mass[k],
-                       (I & kIEnergy) != 0 ? 1.0 / s.inv_inertia[k] : 0.0, s.inv_inertia[k], d.fixity, a, sums);
+            advance<I>(d.x, d.y, d.vx, d.vy, d.w, angle[k], f, (I & kIApplied) != 0 ? applied + k : nullptr, d.m,
+                       inv_mass[k], (I & kIEnergy) != 0 ? 1.0 / inv_inertia[k] : 0.0, inv_inertia[k], d.fixity, a,
+                       sums);
+            kin[k] = d;
             const double ex = d.x - ref[k].x, ey = d.y - ref[k].y, e2 = ex * ex + ey * ey;
             max_d2 = std::max(max_d2, e2);
-            poison += 0.0 * (e2 + d.vx + d.vy + d.w);
+            poison += 0.0 * (e2 + d.w);   // a velocity that is not finite makes e2 so
         }
         book<I>(a, sums);
         return max_d2 + poison;
@@ -158,7 +178,7 @@ struct ClumpLeapfrog {
                 s.angle[row] = c.angle[k];
                 const double ex = d.x - s.ref[row].x, ey = d.y - s.ref[row].y, e2 = ex * ex + ey * ey;
                 max_d2 = std::max(max_d2, e2);
-                poison += 0.0 * (e2 + d.vx + d.vy + d.w);
+                poison += 0.0 * (e2 + d.w);
             }
         }
         book<I>(a, sums);
