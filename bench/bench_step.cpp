@@ -6,6 +6,7 @@
 
 #include "bench/dense_packing.hpp"
 #include "core/measure.hpp"
+#include "core/memory.hpp"
 
 namespace {
 
@@ -28,7 +29,14 @@ Packing& packing(std::size_t count, Law law) {
             spec.rolling_friction = 0.14;   // delta = 1.10
             spec.rolling_stiffness = 500.0;
         }
-        it = cache.emplace(key, grainlab::bench::make_dense_packing(spec)).first;
+        // Beyond 100k disks, copies of the 5792-disk packing side by side.
+        constexpr std::size_t kLargest = 100000;
+        if (count > kLargest) {
+            Packing& tile = packing(5792, law);
+            it = cache.emplace(key, grainlab::bench::make_tiled_packing(tile, count)).first;
+        } else {
+            it = cache.emplace(key, grainlab::bench::make_dense_packing(spec)).first;
+        }
         // Slow enough to stay quasi-static, fast enough that the pair list is rebuilt now and then.
         grainlab::bench::start_compression(it->second, 0.5);
     }
@@ -49,6 +57,8 @@ void report(benchmark::State& state, const grainlab::Scene& s, std::uint64_t ste
                          (t1.integrate - t0.integrate) + (t1.walls - t0.walls);
     state.counters["broad_phase_share"] = (t1.broad_phase - t0.broad_phase) / total;
     state.counters["contact_share"] = (t1.contacts - t0.contacts) / total;
+    state.counters["disks"] = double(s.disks().size());
+    state.counters["bytes_per_disk"] = double(grainlab::memory_use(s).total()) / double(s.disks().size());
     state.counters["steps_per_rebuild"] = double(steps) / double(std::max<std::uint64_t>(1, t1.rebuilds - t0.rebuilds));
 }
 
@@ -89,6 +99,24 @@ void effect(benchmark::State& state, Effect e) {
     report(state, s, steps, t0);
 }
 
+// Threads: a copy of the frictional packing stepped on 1 or 2 threads (the
+// same bits either way), so the two rows compare like with like.
+void threads(benchmark::State& state) {
+    Packing& base = packing(static_cast<std::size_t>(state.range(1)), Law::frictional);
+    grainlab::Scene s = *base.scene;
+    s.set_threads(static_cast<unsigned>(state.range(0)));
+    s.step(10);
+    const grainlab::StageTimes t0 = s.stage_times();
+    std::uint64_t steps = 0;
+    for (auto _ : state) {
+        s.step(100);
+        steps += 100;
+    }
+    report(state, s, steps, t0);
+    const auto groups = s.pair_groups();
+    state.counters["cross_pair_share"] = double(groups[0]) / double(groups[0] + groups[1] + groups[2]);
+}
+
 void frictionless(benchmark::State& state) { run(state, Law::frictionless); }
 void frictional(benchmark::State& state) { run(state, Law::frictional); }
 void rolling(benchmark::State& state) { run(state, Law::rolling); }
@@ -105,6 +133,8 @@ BENCHMARK_CAPTURE(effect, plus_gravity, Effect::gravity)->Unit(benchmark::kMilli
 BENCHMARK(frictionless)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(rolling)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(clumps)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(frictional)->Arg(5792)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(threads)->ArgNames({"threads", "disks"})->Args({1, 5792})->Args({2, 5792})->Args({1, 100000})->Args({2, 100000})
+    ->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
+BENCHMARK(frictional)->Arg(5792)->Arg(1000)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 BENCHMARK_MAIN();

@@ -60,6 +60,45 @@ Packing make_dense_packing(const PackingSpec& spec) {
     return p;
 }
 
+Packing make_tiled_packing(const Packing& tile, std::size_t count) {
+    const Scene& t = *tile.scene;
+    const std::size_t per_tile = t.disks().size();
+    const auto tiles = (count + per_tile - 1) / per_tile;
+    // Columns x rows of w x 2w tiles with the box's aspect 1:2 near: rows = columns.
+    const auto cols = static_cast<std::size_t>(std::ceil(std::sqrt(double(tiles))));
+    const std::size_t rows = (tiles + cols - 1) / cols;
+    // The tile's lid may have come down a little (it is compressed while benchmarked).
+    const double tile_height = t.walls()[t.wall_index(tile.top_wall)].a.y;
+    Packing p;
+    p.width = double(cols) * tile.width;
+    p.height = double(rows) * tile_height;
+    SceneSettings settings = t.settings();
+    settings.domain.reset();
+    p.scene = std::make_unique<Scene>(settings);
+    Scene& s = *p.scene;
+    for (const Material& m : t.materials().materials) s.add_material(m);
+    const Vec2 corners[] = {{0, 0}, {p.width, 0}, {p.width, p.height}, {0, p.height}};
+    for (int k = 0; k < 4; ++k) {
+        WallDef wall;
+        wall.a = corners[k];
+        wall.b = corners[(k + 1) % 4];
+        const auto id = s.add_wall(wall);
+        if (k == 2) p.top_wall = id;
+    }
+    for (std::size_t r = 0; r < rows; ++r)
+        for (std::size_t c = 0; c < cols; ++c)
+            for (const DiskKin& k : t.disks().kin) {
+                DiskDef d;
+                d.x = k.x + double(c) * tile.width;
+                d.y = k.y + double(r) * tile_height;
+                d.radius = k.r;
+                d.material = k.mat;
+                s.add_disk(d);
+            }
+    s.step(200);   // settle the seams between tiles
+    return p;
+}
+
 void start_compression(Packing& p, double strain_rate) {
     p.scene->wall(p.top_wall).velocity = {0.0, -strain_rate * p.height};
 }

@@ -31,6 +31,11 @@ double box_width(std::size_t count);
 
 Packing make_dense_packing(const PackingSpec& spec);
 
+// At least `count` disks made of copies of `tile` side by side in a box of
+// aspect 1:2 (tiles and box without inner walls): a dense packing of a
+// million disks in seconds, where radius expansion would take an hour.
+Packing make_tiled_packing(const Packing& tile, std::size_t count);
+
 // Move the top wall down at `strain_rate` (1/s) of the box height.
 void start_compression(Packing& p, double strain_rate);
 

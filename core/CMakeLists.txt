@@ -1,5 +1,6 @@
 # The engine: no Lua, VTK or HDF5 in here.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
 
 add_library(grainlab_core STATIC
   archive.cpp
@@ -10,14 +11,16 @@ add_library(grainlab_core STATIC
   fill.cpp
   integrator.cpp
   material.cpp
+  memory.cpp
   rolling_equivalence.cpp
   measure.cpp
   scene.cpp
   servo.cpp
   state_hash.cpp
   stepper.cpp
+  thread_team.cpp
   time_step.cpp
   wall.cpp
 )
 target_include_directories(grainlab_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(grainlab_core PUBLIC Eigen3::Eigen PRIVATE grainlab_warnings)
+target_link_libraries(grainlab_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE grainlab_warnings)

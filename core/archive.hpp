@@ -24,7 +24,7 @@ struct Archive {
 };
 
 // Layout version: bump whenever a field is added, removed or changes type.
-inline constexpr int kArchiveVersion = 1;
+inline constexpr int kArchiveVersion = 2;
 
 Archive save_scene(const Scene& scene);
 // Throws InputError naming the field when a blob is missing or malformed.

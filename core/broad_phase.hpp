@@ -23,6 +23,10 @@ public:
     // order to store disks in so that neighbours sit close in memory.
     std::vector<std::uint32_t> spatial_order(const DiskStore& disks, double skin);
 
+    std::size_t memory_bytes() const {
+        return 4 * (cell_start_.capacity() + cell_items_.capacity() + cell_of_disk_.capacity() + scratch_.capacity());
+    }
+
 private:
     static double cell_size(const DiskStore& disks, double skin);
     void bin(const DiskStore& disks, double cell);

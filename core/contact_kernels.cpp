@@ -8,6 +8,10 @@ namespace grainlab {
 
 namespace {
 
+// Kernel-only bit above the contact effects: the second body's load goes to
+// the deferred buffer (cross pairs).
+constexpr unsigned kDeferSecond = 1u << kContactEffectBits;
+
 // Normal force with the dashpot: c = 2 z sqrt(m_eff kn), on the approach speed
 // at the last half step. The dashpot may pull (as PFC's default full-normal
 // mode); the elastic part alone caps slip. Its work over [n-1, n] is taken by
@@ -47,11 +51,13 @@ struct DiskContact {
         double* shear = a.pairs->shear.data();
         double* dashpot = a.pairs->dashpot.data();
         double* rolling = a.pairs->rolling.data();
-        const std::size_t n = a.pairs->size();
         const double dt = a.dt;
         double elastic = 0.0, slip = 0.0, viscous = 0.0, roll = 0.0;
-        for (std::size_t k = 0; k < n; ++k) {
+        for (std::size_t k = a.begin; k < a.end; ++k) {
             const std::uint32_t i = pairs[k].i, j = pairs[k].j;
+            // The second body's load: its own, or the deferred slot of a cross pair.
+            Load& lj = has(E, kDeferSecond) ? a.deferred[k - a.begin] : load[j];
+            if constexpr (has(E, kDeferSecond)) lj = Load{};
             const DiskKin& A = kin[i];
             const DiskKin& B = kin[j];
             const double dx = B.x - A.x, dy = B.y - A.y, reach = A.r + B.r;
@@ -93,19 +99,19 @@ struct DiskContact {
                 fx -= s * ny;
                 fy += s * nx;
                 load[i].t += bi * s;
-                load[j].t += bj * s;
+                lj.t += bj * s;
             }
             if constexpr (has(E, kRolling)) {
                 const double rr = A.r * B.r / (A.r + B.r);
                 const double m = rolling_torque<E>(rolling[k], rolling_stiffness(c, rr), A.w - B.w, dt,
                                                    c.rolling_friction * rr * fe, elastic, roll);
                 load[i].t += m;
-                load[j].t -= m;
+                lj.t -= m;
             }
             load[i].fx += fx;
             load[i].fy += fy;
-            load[j].fx -= fx;
-            load[j].fy -= fy;
+            lj.fx -= fx;
+            lj.fy -= fy;
         }
         if constexpr (has(E, kTrackEnergy)) {
             a.energy->elastic += elastic;
@@ -121,17 +127,17 @@ struct WallContact {
     static void run(const WallContactArgs& a) {
         const DiskKin* kin = a.kin;
         Load* load = a.load;
-        Wall* walls = a.walls->data();
+        const Wall* walls = a.walls->data();
         const WallPair* pairs = a.pairs->pairs.data();
         double* shear = a.pairs->shear.data();
         double* dashpot = a.pairs->dashpot.data();
         double* rolling = a.pairs->rolling.data();
-        const std::size_t n = a.pairs->size();
         const double dt = a.dt;
         double elastic = 0.0, slip = 0.0, viscous = 0.0, roll = 0.0;
-        for (std::size_t k = 0; k < n; ++k) {
+        for (std::size_t k = a.begin; k < a.end; ++k) {
             const DiskKin& D = kin[pairs[k].disk];
-            Wall& W = walls[pairs[k].wall];
+            const Wall& W = walls[pairs[k].wall];
+            WallLoad& on_wall = a.wall_loads[pairs[k].wall];
             const Vec2 centre{D.x, D.y};
             const Vec2 q = closest_on_segment(W.a, W.b, centre);
             Vec2 delta = q - centre;
@@ -193,11 +199,11 @@ struct WallContact {
             }
             load[pairs[k].disk].fx += fx;
             load[pairs[k].disk].fy += fy;
-            W.force.x -= fx;
-            W.force.y -= fy;
-            ++W.contacts;
-            W.contact_stiffness += c.kn;
-            W.moment -= cross(cp - W.pivot, {fx, fy});
+            on_wall.force.x -= fx;
+            on_wall.force.y -= fy;
+            ++on_wall.contacts;
+            on_wall.contact_stiffness += c.kn;
+            on_wall.moment -= cross(cp - W.pivot, {fx, fy});
         }
         if constexpr (has(E, kTrackEnergy)) {
             a.energy->elastic += elastic;
@@ -208,13 +214,26 @@ struct WallContact {
     }
 };
 
-constexpr auto kDiskKernels = kernel_table<DiskContact, kContactEffectBits>();
+// The disk kernels have one more bit: kDeferSecond, the cross-pair variant.
+constexpr auto kDiskKernels = kernel_table<DiskContact, kContactEffectBits + 1>();
 constexpr auto kWallKernels = kernel_table<WallContact, kContactEffectBits>();
 constexpr unsigned kContactMask = (1u << kContactEffectBits) - 1;
 
 }  // namespace
 
-DiskContactFn disk_contact_kernel(unsigned effects) { return kDiskKernels[effects & kContactMask]; }
+DiskContactFn disk_contact_kernel(unsigned effects, bool cross) {
+    return kDiskKernels[(effects & kContactMask) | (cross ? kDeferSecond : 0u)];
+}
 WallContactFn wall_contact_kernel(unsigned effects) { return kWallKernels[effects & kContactMask]; }
+
+void apply_deferred(const DiskPairs& pairs, std::size_t begin, std::size_t end, const Load* deferred, Load* load) {
+    for (std::size_t k = begin; k < end; ++k) {
+        Load& l = load[pairs.pairs[k].j];
+        const Load& d = deferred[k - begin];
+        l.fx += d.fx;
+        l.fy += d.fy;
+        l.t += d.t;
+    }
+}
 
 }  // namespace grainlab

@@ -28,13 +28,28 @@ struct ContactArgs {
     EnergyStep* energy;
 };
 
+// Pairs [begin, end) of the list. A cross kernel (pairs between the two parts,
+// core/thread_team.hpp) puts the second body's load into deferred[k - begin]
+// instead of load[j], for apply_deferred once the other part is done with it.
 struct DiskContactArgs : ContactArgs {
     DiskPairs* pairs;
+    std::size_t begin, end;
+    Load* deferred;
+};
+
+// What the bodies put on each wall in one step, summed per part.
+struct WallLoad {
+    Vec2 force;
+    double moment = 0.0;             // about the wall's pivot
+    double contact_stiffness = 0.0;  // sum of kn of its contacts
+    std::uint32_t contacts = 0;
 };
 
 struct WallContactArgs : ContactArgs {
     WallPairs* pairs;
-    std::vector<Wall>* walls;
+    std::size_t begin, end;
+    const std::vector<Wall>* walls;
+    WallLoad* wall_loads;   // one per wall
 };
 
 using DiskContactFn = void (*)(const DiskContactArgs&);
@@ -42,8 +57,11 @@ using WallContactFn = void (*)(const WallContactArgs&);
 
 // Number of effect bits the contact kernels are specialised on.
 constexpr unsigned kContactEffectBits = 4;   // kFriction, kViscous, kTrackEnergy, kRolling
-DiskContactFn disk_contact_kernel(unsigned effects);
+DiskContactFn disk_contact_kernel(unsigned effects, bool cross = false);
 WallContactFn wall_contact_kernel(unsigned effects);
+
+// load[j] += deferred[k - begin] for the pairs [begin, end) of a cross kernel.
+void apply_deferred(const DiskPairs& pairs, std::size_t begin, std::size_t end, const Load* deferred, Load* load);
 
 // The shear update shared by both pair types: incremental spring, Coulomb cap.
 // The rolling torque follows the same elastic-perfectly-plastic law (spring

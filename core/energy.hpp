@@ -33,6 +33,13 @@ struct EnergyStep {
     double kinetic = 0.0, elastic = 0.0, gravity_potential = 0.0;
     double friction = 0.0, local_damping = 0.0, viscous_damping = 0.0, rolling = 0.0, boundary_work = 0.0,
            wall_work = 0.0;
+
+    EnergyStep& operator+=(const EnergyStep& o) {
+        kinetic += o.kinetic, elastic += o.elastic, gravity_potential += o.gravity_potential;
+        friction += o.friction, local_damping += o.local_damping, viscous_damping += o.viscous_damping;
+        rolling += o.rolling, boundary_work += o.boundary_work, wall_work += o.wall_work;
+        return *this;
+    }
 };
 
 }  // namespace grainlab

@@ -122,7 +122,7 @@ struct DiskLeapfrog {
         // (0 * inf and 0 * NaN are NaN): a free check that survives std::max.
         double max_d2 = 0.0, poison = 0.0;
         Sums sums;
-        for (std::size_t k = 0; k < a.free_disks; ++k) {
+        for (std::size_t k = a.begin; k < a.end; ++k) {
             DiskKin d = kin[k];
             const Load f = load[k];
             load[k] = Load{};
@@ -148,7 +148,7 @@ struct ClumpLeapfrog {
         Load* load = s.load.data();
         double max_d2 = 0.0, poison = 0.0;
         Sums sums;
-        for (std::size_t k = 0; k < c.size(); ++k) {
+        for (std::size_t k = a.begin; k < a.end; ++k) {
             // Gather: the members' forces, and their moments about the centroid.
             const Vec2 centre = c.pos[k];
             Load f;

@@ -13,8 +13,10 @@ namespace grainlab {
 
 struct IntegratorArgs {
     DiskStore* disks;
-    std::size_t free_disks;   // rows [0, free_disks) are free disks; the rest clump members
     ClumpStore* clumps;
+    // The bodies to advance: free-disk rows [begin, end) for the disk
+    // integrator, clumps [begin, end) for the clump integrator.
+    std::size_t begin, end;
     Vec2 gravity;
     double local_damping;     // alpha in F_d = -alpha |F| sign(v), per degree of freedom
     double dt_velocity;       // (dt(n-1/2) + dt(n+1/2)) / 2: the velocity update's step

@@ -18,12 +18,6 @@ double kinetic_energy(const Scene& scene) {
     return e;
 }
 
-ContactCounts contact_counts(const Scene& scene) {
-    ContactCounts c;
-    for (const ContactInfo& info : scene.contacts()) (info.body_b < 0 ? c.disk_wall : c.disk_disk) += 1;
-    return c;
-}
-
 double coordination_number(const Scene& scene) {
     const std::size_t n = scene.body_count();
     if (n == 0) return 0.0;

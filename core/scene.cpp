@@ -14,6 +14,7 @@ void validate(const SceneSettings& s, const char* where) {
     require(std::isfinite(s.dt) && s.dt >= 0, where, "dt", ">= 0 (0 = automatic)", s.dt);
     require(s.dt_safety > 0 && s.dt_safety <= 1, where, "dt_safety", "in (0, 1]", s.dt_safety);
     require(std::isfinite(s.skin), where, "skin", "finite", s.skin);
+    require(s.threads == 1 || s.threads == 2, where, "threads", "1 or 2", s.threads);
     if (s.domain) {
         const auto& d = *s.domain;
         require(d[2] > d[0] && d[3] > d[1], where, "domain", "{xmin, ymin, xmax, ymax} with max > min", d[2] - d[0]);
@@ -21,6 +22,13 @@ void validate(const SceneSettings& s, const char* where) {
 }
 
 Scene::Scene(SceneSettings settings) : settings_(settings) { validate(settings_, "scene"); }
+
+void Scene::set_threads(unsigned threads) {
+    SceneSettings s = settings_;
+    s.threads = threads;
+    validate(s, "threads");
+    settings_.threads = threads;
+}
 
 std::uint32_t Scene::add_material(const Material& m) { return static_cast<std::uint32_t>(materials_.add(m)); }
 
@@ -187,8 +195,9 @@ void Scene::place_members(std::size_t c) {
 void Scene::permute_rows(const std::vector<std::uint32_t>& order) {
     std::vector<std::uint32_t> new_row(disks_.size(), kDroppedRow);
     for (std::size_t k = 0; k < order.size(); ++k) new_row[order[k]] = static_cast<std::uint32_t>(k);
-    remap_rows(disk_pairs_, new_row);
-    remap_rows(wall_pairs_, new_row);
+    pair_order_ = PairOrder{static_cast<std::uint32_t>(order.size() / 2)};
+    remap_rows(disk_pairs_, new_row, pair_order_);
+    remap_rows(wall_pairs_, new_row, pair_order_);
     disks_.permute(order);
     for (std::uint32_t& r : clumps_.member_row) r = new_row[r];
     for (std::size_t k = 0; k < disks_.size(); ++k)
@@ -324,26 +333,27 @@ unsigned Scene::effects() const {
     return e;
 }
 
-std::size_t Scene::contact_count() const {
-    std::size_t n = 0;
+ContactCounts Scene::contact_counts() const {
+    ContactCounts n;
     for (const DiskPair& p : disk_pairs_.pairs) {
         const DiskKin& a = disks_.kin[p.i];
         const DiskKin& b = disks_.kin[p.j];
         const double dx = b.x - a.x, dy = b.y - a.y, r = a.r + b.r;
-        n += dx * dx + dy * dy < r * r;
+        n.disk_disk += dx * dx + dy * dy < r * r;
     }
     for (const WallPair& p : wall_pairs_.pairs) {
         const DiskKin& d = disks_.kin[p.disk];
         const Vec2 q = closest_on_segment(walls_[p.wall].a, walls_[p.wall].b, {d.x, d.y});
         // As the contact kernel: at a joint of walls, an end-point contact is counted once.
-        n += dot(q - Vec2{d.x, d.y}, q - Vec2{d.x, d.y}) < d.r * d.r &&
-             !duplicate_at_joint(walls_, p.wall, q, {d.x, d.y}, d.r);
+        n.disk_wall += dot(q - Vec2{d.x, d.y}, q - Vec2{d.x, d.y}) < d.r * d.r &&
+                       !duplicate_at_joint(walls_, p.wall, q, {d.x, d.y}, d.r);
     }
     return n;
 }
 
 std::vector<ContactInfo> Scene::contacts() const {
     std::vector<ContactInfo> out;
+    out.reserve(disk_pairs_.size() + wall_pairs_.size());
     for (std::size_t k = 0; k < disk_pairs_.size(); ++k) {
         const DiskPair& p = disk_pairs_.pairs[k];
         const DiskKin& a = disks_.kin[p.i];

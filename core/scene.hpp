@@ -13,11 +13,15 @@
 #include "core/broad_phase.hpp"
 #include "core/clump_template.hpp"
 #include "core/clumps.hpp"
+#include "core/contact_kernels.hpp"
 #include "core/contacts.hpp"
 #include "core/disks.hpp"
 #include "core/energy.hpp"
+#include "core/integrator.hpp"
 #include "core/material.hpp"
+#include "core/memory.hpp"
 #include "core/servo.hpp"
+#include "core/thread_team.hpp"
 #include "core/time_step.hpp"
 #include "core/wall.hpp"
 
@@ -30,6 +34,8 @@ struct SceneSettings {
     double dt_safety = 0.8;      // automatic step = safety * critical (Gershgorin) bound
     double skin = -1.0;          // Verlet skin [m]; < 0: 0.2 x mean radius at the first step
     bool track_energy = false;
+    // 1 or 2. Results are bit-identical for either (core/thread_team.hpp).
+    unsigned threads = 1;
     // Bodies must stay inside {xmin, ymin, xmax, ymax}; checked at each pair-list
     // build. Unset: the first build sets it to the scene's extent (bodies and
     // walls) enlarged 1000 times plus 10 m, which no physical run leaves but a
@@ -72,6 +78,11 @@ struct ContactInfo {
     Vec2 point, normal;          // normal from a to b
     Vec2 from, to;               // centre of a; centre of b or the point on the wall
     double fn, fs;               // elastic normal force (>= 0), shear force
+};
+
+struct ContactCounts {
+    std::size_t disk_disk = 0, disk_wall = 0;
+    std::size_t total() const { return disk_disk + disk_wall; }
 };
 
 struct StageTimes {
@@ -135,19 +146,28 @@ public:
     void set_gravity(Vec2 g) { settings_.gravity = g; }
     void set_local_damping(double alpha);
     void set_track_energy(bool on);
+    void set_threads(unsigned threads);   // 1 or 2
 
     // --- derived quantities ---
     std::vector<ContactInfo> contacts() const;
-    std::size_t contact_count() const;
+    // Overlapping pairs now, without building the list (a history column's cost).
+    ContactCounts contact_counts() const;
+    std::size_t contact_count() const { return contact_counts().total(); }
     const EnergyLedger& energy() const { return energy_; }
     double skin() const { return skin_; }
     const DiskPairs& disk_pairs() const { return disk_pairs_; }
     const WallPairs& wall_pairs() const { return wall_pairs_; }
     const StageTimes& stage_times() const { return times_; }
+    // Disk pairs between the two parts of the decomposition (core/contacts.hpp,
+    // PairOrder), and in each part: what the parallel contact stage splits.
+    std::array<std::size_t, 3> pair_groups() const {
+        return {disk_groups_[1] - disk_groups_[0], disk_groups_[2] - disk_groups_[1], disk_groups_[3] - disk_groups_[2]};
+    }
     unsigned effects() const;   // the Effect mask the next step will use (valid after a rebuild)
 
 private:
     friend struct SceneArchiver;   // checkpoints: core/archive.cpp
+    friend MemoryUse memory_use(const Scene&);
     void rebuild();
     void sort_by_cell();
     void permute_rows(const std::vector<std::uint32_t>& order);
@@ -158,6 +178,10 @@ private:
     [[noreturn]] void report_bad_state() const;
     void check_domain();
     void begin_energy_tracking();
+    void bound_groups();
+    void contact_stage(std::array<EnergyStep, kParts>& e, DiskContactFn disk, DiskContactFn cross,
+                       WallContactFn on_walls);
+    double integrate_stage(std::array<EnergyStep, kParts>& e, IntegrateFn loose, IntegrateFn rigid);
 
     SceneSettings settings_;
     MaterialTable materials_;
@@ -174,8 +198,16 @@ private:
     BroadPhase broad_;
     DiskPairs disk_pairs_;
     WallPairs wall_pairs_;
-    std::vector<DiskPair> fresh_disk_pairs_;
-    std::vector<WallPair> fresh_wall_pairs_;
+    std::vector<DiskPair> fresh_disk_pairs_, scratch_disk_pairs_;
+    std::vector<WallPair> fresh_wall_pairs_, scratch_wall_pairs_;
+    // The two-part decomposition: the order the pair lists are stored in, and
+    // where their groups begin (PairOrder::kCross, kPart0, kPart1 for disk
+    // pairs; part 0, part 1 for wall pairs).
+    PairOrder pair_order_;
+    std::array<std::size_t, 4> disk_groups_{}, wall_groups_{};
+    std::vector<Load> deferred_;                            // second-body loads of cross pairs
+    std::array<std::vector<WallLoad>, kParts> wall_loads_;  // per part, per wall
+    ThreadTeam team_;
     bool dirty_ = true;
     bool energy_started_ = false;
     bool any_fixed_ = false;   // refreshed by rebuild(), which any change of fixity triggers

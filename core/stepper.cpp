@@ -94,8 +94,21 @@ void Scene::rebuild() {
     if (times_.rebuilds % kSortEvery == 0 || !partitioned_) sort_by_cell();
     free_disks_ = free_disks();
     broad_.build(disks_, walls_, skin_, fresh_disk_pairs_, fresh_wall_pairs_);
-    merge_state(disk_pairs_, fresh_disk_pairs_);
-    merge_state(wall_pairs_, fresh_wall_pairs_);
+    const PairOrder order{static_cast<std::uint32_t>(disks_.size() / 2)};
+    if (order.split != pair_order_.split) {
+        // Bodies were added since the last build: the split moved, and the
+        // stored lists must be in the new order before the merge.
+        std::vector<std::uint32_t> same(disks_.size());
+        for (std::size_t k = 0; k < same.size(); ++k) same[k] = static_cast<std::uint32_t>(k);
+        remap_rows(disk_pairs_, same, order);
+        remap_rows(wall_pairs_, same, order);
+        pair_order_ = order;
+    }
+    order_pairs(fresh_disk_pairs_, order, scratch_disk_pairs_);
+    order_pairs(fresh_wall_pairs_, order, scratch_wall_pairs_);
+    merge_state(disk_pairs_, fresh_disk_pairs_, order);
+    merge_state(wall_pairs_, fresh_wall_pairs_, order);
+    bound_groups();
     for (std::size_t k = 0; k < disks_.size(); ++k) disks_.ref[k] = {disks_.kin[k].x, disks_.kin[k].y};
     for (Wall& w : walls_) w.a_ref = w.a, w.b_ref = w.b;
     any_fixed_ = std::any_of(disks_.kin.begin(), disks_.kin.end(), [](const DiskKin& d) { return d.fixity != 0; });
@@ -153,29 +166,86 @@ void Scene::advance_walls(EnergyStep& e) {
     }
 }
 
+void Scene::bound_groups() {
+    pair_order_.split = static_cast<std::uint32_t>(disks_.size() / 2);
+    disk_groups_ = group_bounds(disk_pairs_.pairs, pair_order_);
+    wall_groups_ = group_bounds(wall_pairs_.pairs, pair_order_);
+    deferred_.resize(disk_groups_[1] - disk_groups_[0]);
+    for (auto& loads : wall_loads_) loads.resize(walls_.size());
+}
+
+// Part 0: the cross pairs (second body deferred), its own pairs, its wall
+// pairs; part 1: its own pairs and wall pairs. Then, in order, the deferred
+// loads onto part 1's bodies and the wall loads of part 0 + part 1.
+void Scene::contact_stage(std::array<EnergyStep, kParts>& e, DiskContactFn disk, DiskContactFn cross,
+                          WallContactFn on_walls) {
+    for (auto& loads : wall_loads_) std::fill(loads.begin(), loads.end(), WallLoad{});
+    auto job = [&](unsigned part) {
+        const ContactArgs base{disks_.kin.data(), disks_.load.data(), materials_.pairs.data(),
+                               static_cast<unsigned>(materials_.size()), dt_, &e[part]};
+        if (part == 0)
+            cross(DiskContactArgs{base, &disk_pairs_, disk_groups_[0], disk_groups_[1], deferred_.data()});
+        disk(DiskContactArgs{base, &disk_pairs_, disk_groups_[part + 1], disk_groups_[part + 2], nullptr});
+        on_walls(WallContactArgs{base, &wall_pairs_, wall_groups_[part], wall_groups_[part + 1], &walls_,
+                             wall_loads_[part].data()});
+    };
+    team_.run(job);
+    apply_deferred(disk_pairs_, disk_groups_[0], disk_groups_[1], deferred_.data(), disks_.load.data());
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+        const WallLoad &l0 = wall_loads_[0][w], &l1 = wall_loads_[1][w];
+        Wall& wall_w = walls_[w];
+        wall_w.force = l0.force + l1.force;
+        wall_w.moment = l0.moment + l1.moment;
+        wall_w.contacts = l0.contacts + l1.contacts;
+        wall_w.contact_stiffness = l0.contact_stiffness + l1.contact_stiffness;
+    }
+}
+
+namespace {
+// The larger of two squared displacements, NaN if either is (std::max drops
+// a NaN in its second argument).
+double worst(double a, double b) { return (a != a || b != b) ? NAN : std::max(a, b); }
+}  // namespace
+
+// Each part advances half of the free disks and half of the clumps.
+double Scene::integrate_stage(std::array<EnergyStep, kParts>& e, IntegrateFn loose, IntegrateFn rigid) {
+    std::array<double, kParts> max_d2{};
+    auto job = [&](unsigned part) {
+        const std::size_t free_half = free_disks_ / 2, clump_half = clumps_.size() / 2;
+        IntegratorArgs args{&disks_, &clumps_, part == 0 ? 0 : free_half, part == 0 ? free_half : free_disks_,
+                            settings_.gravity, settings_.local_damping, 0.5 * (dt_prev_ + dt_), dt_, &e[part]};
+        max_d2[part] = loose(args);
+        if (rigid) {
+            args.begin = part == 0 ? 0 : clump_half;
+            args.end = part == 0 ? clump_half : clumps_.size();
+            max_d2[part] = worst(max_d2[part], rigid(args));
+        }
+    };
+    team_.run(job);
+    return worst(max_d2[0], max_d2[1]);
+}
+
 void Scene::step(std::uint64_t n) {
     if (n == 0) return;
     if (dirty_) rebuild();
+    bound_groups();
+    team_.reset(settings_.threads);
     const unsigned fx = effects();
     const DiskContactFn disk_kernel = disk_contact_kernel(fx);
+    const DiskContactFn cross_kernel = disk_contact_kernel(fx, true);
     const WallContactFn wall_kernel = wall_contact_kernel(fx);
     const IntegrateFn integrate_disks = disk_integrator(fx);
     const IntegrateFn integrate_clumps = clumps_.size() ? clump_integrator(fx) : nullptr;
     const bool track = has(fx, kTrackEnergy);
     for (std::uint64_t s = 0; s < n; ++s) {
         auto t = Clock::now();
-        EnergyStep e;
-        for (Wall& w : walls_) w.force = {}, w.moment = 0.0, w.contacts = 0, w.contact_stiffness = 0.0;
-        const ContactArgs base{disks_.kin.data(), disks_.load.data(), materials_.pairs.data(),
-                               static_cast<unsigned>(materials_.size()), dt_, &e};
-        disk_kernel(DiskContactArgs{base, &disk_pairs_});
-        wall_kernel(WallContactArgs{base, &wall_pairs_, &walls_});
+        std::array<EnergyStep, kParts> parts{};
+        contact_stage(parts, disk_kernel, cross_kernel, wall_kernel);
         times_.contacts += seconds_since(t);
 
-        const IntegratorArgs args{&disks_, free_disks_, &clumps_, settings_.gravity, settings_.local_damping,
-                                  0.5 * (dt_prev_ + dt_), dt_, &e};
-        double max_d2 = integrate_disks(args);
-        if (integrate_clumps) max_d2 = std::max(max_d2, integrate_clumps(args));
+        const double max_d2 = integrate_stage(parts, integrate_disks, integrate_clumps);
+        EnergyStep e = parts[0];
+        e += parts[1];
         times_.integrate += seconds_since(t);
         if (!servos_.empty()) apply_servos(servos_, walls_, dt_);
         advance_walls(e);

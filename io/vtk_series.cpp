@@ -22,6 +22,7 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkSMPTools.h>
 #include <vtkSmartPointer.h>
 #include <vtkTypeInt64Array.h>
 #include <vtkXMLPolyDataWriter.h>
@@ -293,8 +294,7 @@ void collect_error(vtkObject*, unsigned long, void* client, void* call) {
     messages += line;
 }
 
-void write_polydata(vtkPolyData* data, const fs::path& path) {
-    const fs::path tmp = temporary_for(path);
+void write_polydata(vtkPolyData* data, const fs::path& path, VtkCompression compression) {
     std::string messages;
     auto listener = vtkSmartPointer<vtkCallbackCommand>::New();
     listener->SetCallback(collect_error);
@@ -309,31 +309,40 @@ void write_polydata(vtkPolyData* data, const fs::path& path) {
     writer->AddObserver(vtkCommand::ErrorEvent, listener);
     writer->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, silence);
     writer->SetInputData(data);
-    writer->SetFileName(tmp.c_str());
+    // Into memory, then one write: writing the file itself, the writer made
+    // thousands of small writes and seeks (a third of a frame's cost here).
+    writer->WriteToOutputStringOn();
     writer->SetDataModeToAppended();
     writer->EncodeAppendedDataOff();  // raw bytes: no base64 inflation
-    writer->SetCompressorTypeToZLib();
+    switch (compression) {
+        case VtkCompression::none: writer->SetCompressorTypeToNone(); break;
+        case VtkCompression::lz4: writer->SetCompressorTypeToLZ4(); break;
+        case VtkCompression::zlib: writer->SetCompressorTypeToZLib(); break;
+    }
     writer->SetHeaderTypeToUInt64();  // arrays may exceed 4 GiB
 
     const bool ok = writer->Write() == 1 && writer->GetErrorCode() == 0 && messages.empty();
-    std::error_code ec;
-    const auto size = fs::file_size(tmp, ec);
-    if (!ok || ec || size == 0) {
+    if (!ok) {
         const unsigned long code = writer->GetErrorCode();
-        fs::remove(tmp, ec);
-        // A full disk is reported only through the error code (an errno).
         fail("cannot write", path,
              !messages.empty() ? messages
              : code != 0       ? vtkErrorCode::GetStringFromErrorCode(code)
-                               : "the written file is empty");
+                               : "the VTK writer failed");
     }
-    move_into_place(tmp, path);
+    const std::string text = writer->GetOutputString();
+    if (text.empty()) fail("cannot write", path, "the VTK writer produced nothing");
+    write_text_atomically(path, text);
 }
 
 }  // namespace
 
-VtkSeries::VtkSeries(const std::filesystem::path& directory, std::string base_name)
-    : directory_(directory), base_(std::move(base_name)) {
+VtkSeries::VtkSeries(const std::filesystem::path& directory, std::string base_name, VtkCompression compression)
+    : directory_(directory), base_(std::move(base_name)), compression_(compression) {
+    // The writer computes each array's range with VTK's thread pool: for
+    // arrays of this size the pool's start-up and spinning cost more than the
+    // work (a fifth of a frame), and it competes with the stepping threads.
+    static const bool sequential = vtkSMPTools::SetBackend("Sequential");
+    (void)sequential;
     if (base_.empty() || base_.find('/') != std::string::npos)
         throw std::invalid_argument("VtkSeries: base name must be a non-empty file name, got '" +
                                     base_ + "'");
@@ -367,7 +376,7 @@ void VtkSeries::write(std::int64_t step, double time, const DiskFrame& disks,
     if (clumps) parts.push_back(clumps_data(*clumps));
     for (std::size_t p = 0; p < parts.size(); ++p) {
         stamp(parts[p], step, time);
-        write_polydata(parts[p], directory_ / frame_file(kParts[p], index));
+        write_polydata(parts[p], directory_ / frame_file(kParts[p], index), compression_);
     }
 
     times_.push_back(time);

@@ -22,6 +22,11 @@ namespace grainlab::io {
 // frame so far (part 0/1/2 = particles/walls/contacts, timestep = time).
 // Every file is written to "<name>.tmp" and renamed over <name>, so a run
 // killed mid-write never leaves a truncated file behind.
+// How the arrays are stored: LZ4 by default (ParaView reads it; a fifth of
+// zlib's cost per frame at about 1.3 times its size), zlib for the smallest
+// files, none for the fastest.
+enum class VtkCompression { none, lz4, zlib };
+
 class VtkSeries {
 public:
     // Creates the directory if needed and writes an empty collection, so a
@@ -29,7 +34,8 @@ public:
     // Throws std::invalid_argument for an empty base name or one holding a
     // path separator, std::runtime_error (naming the path and the OS
     // reason) when the directory cannot be created or written.
-    VtkSeries(const std::filesystem::path& directory, std::string base_name);
+    VtkSeries(const std::filesystem::path& directory, std::string base_name,
+              VtkCompression compression = VtkCompression::lz4);
 
     // Writes the next frame. Throws std::invalid_argument if the arrays of
     // a frame differ in length, std::runtime_error naming the file if any
@@ -53,6 +59,7 @@ private:
     std::string base_;
     std::vector<double> times_;  // one per frame written
     std::vector<bool> has_clumps_;  // per frame: was part 3 written
+    VtkCompression compression_;
 };
 
 }  // namespace grainlab::io

@@ -1,5 +1,6 @@
 #include "lua-bindings/lua_module.hpp"
 
+#include <chrono>
 #include <set>
 #include <sstream>
 
@@ -79,6 +80,13 @@ int params(lua_State* L) {
 }
 
 // grainlab.equivalent_rolling_friction(delta) -> mu_r, R1/R2 (exact equal-area formula)
+// grainlab.clock(): wall-clock seconds from a steady clock, to time parts of
+// a script (os.clock is CPU time of every thread; os.time whole seconds).
+int wall_clock(lua_State* L) {
+    lua_pushnumber(L, std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count());
+    return 1;
+}
+
 int equivalent_rolling(lua_State* L) {
     const RollingEquivalence e = equivalent_rolling_friction(luaL_checknumber(L, 1));
     lua_pushnumber(L, e.mu_r);
@@ -152,6 +160,7 @@ int open_module(lua_State* L) {
     register_handles(L);
     register_scene(L);
     const luaL_Reg functions[] = {{"scene", guarded<new_scene>},
+                                  {"clock", guarded<wall_clock>},
                                   {"restore", guarded<restore_scene>},
                                   {"params", guarded<params>},
                                   {"equivalent_rolling_friction", guarded<equivalent_rolling>},

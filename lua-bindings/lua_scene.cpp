@@ -75,6 +75,14 @@ std::uint32_t material_arg(lua_State* L, Options& o, Session& s) {
     return h.id;
 }
 
+// threads = 1 or 2 (results are the same bit for bit; 2 is faster on two free cores).
+unsigned thread_count(lua_State* L, Options& o, unsigned fallback) {
+    if (!o.has("threads")) return fallback;
+    const std::int64_t n = o.integer("threads");
+    if (n != 1 && n != 2) raise(L, o.where() + ": threads must be 1 or 2, got " + std::to_string(n));
+    return static_cast<unsigned>(n);
+}
+
 SceneSettings settings_from(lua_State* L, int index, const char* where) {
     SceneSettings s;
     if (lua_isnoneornil(L, index)) return s;
@@ -85,6 +93,7 @@ SceneSettings settings_from(lua_State* L, int index, const char* where) {
     s.dt_safety = o.number("dt_safety", s.dt_safety);
     s.skin = o.number("skin", s.skin);
     s.track_energy = o.boolean("track_energy", s.track_energy);
+    s.threads = thread_count(L, o, s.threads);
     if (o.push("domain") != LUA_TNIL) {
         if (!lua_istable(L, -1) || luaL_len(L, -1) != 4) raise(L, std::string(where) + ": domain must be {xmin, ymin, xmax, ymax}");
         std::array<double, 4> d{};
@@ -504,16 +513,21 @@ int scene_cancel(lua_State* L) {
     raise(L, "scene:cancel: no callback with token " + std::to_string(token));
 }
 
-// scene:vtk{dir = "out", name = "run", every = 1000}
+// scene:vtk{dir = "out", name = "run", every = 1000, compress = "lz4" | "zlib" | "none"}
 int scene_vtk(lua_State* L) {
     Session& s = self_outputs(L, "scene:vtk");
     Options o(L, 2, "scene:vtk");
     const std::string dir = o.string("dir", "out");
     const std::string name = o.string("name", "grainlab");
     const std::int64_t every = o.integer("every", 1000);
+    const std::string compress = o.string("compress", "lz4");
     o.done();
     require(every > 0, "scene:vtk", "every", "> 0", every);
-    auto obs = std::make_unique<VtkObserver>(std::uint64_t(every), dir, name);
+    io::VtkCompression compression = io::VtkCompression::lz4;
+    if (compress == "zlib") compression = io::VtkCompression::zlib;
+    else if (compress == "none") compression = io::VtkCompression::none;
+    else if (compress != "lz4") raise(L, "scene:vtk: compress must be \"lz4\", \"zlib\" or \"none\", got \"" + compress + "\"");
+    auto obs = std::make_unique<VtkObserver>(std::uint64_t(every), dir, name, compression);
     obs->next = s.scene.steps();
     s.observers.push_back(std::move(obs));
     return 0;
@@ -664,13 +678,14 @@ int scene_state_hash(lua_State* L) {
     return 1;
 }
 
-// scene:set{gravity = {gx, gy}, local_damping = a, track_energy = b}
+// scene:set{gravity = {gx, gy}, local_damping = a, track_energy = b, threads = 1 | 2}
 int scene_set(lua_State* L) {
     Session& s = self(L, "scene:set");
     Options o(L, 2, "scene:set");
     if (o.has("gravity")) s.scene.set_gravity(o.vec2("gravity"));
     if (o.has("local_damping")) s.scene.set_local_damping(o.number("local_damping"));
     if (o.has("track_energy")) s.scene.set_track_energy(o.boolean("track_energy", false));
+    if (o.has("threads")) s.scene.set_threads(thread_count(L, o, 1));
     o.done();
     return 0;
 }

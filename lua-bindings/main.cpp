@@ -1,6 +1,8 @@
 // grainlab script.lua [key=value ...]: run an experiment written in Lua.
 #include <lua.hpp>
 
+#include <malloc.h>
+
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -55,6 +57,11 @@ int run_script(lua_State* L) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // Output frames allocate and free megabytes each; by default glibc maps
+    // such blocks fresh and unmaps them on free, so every frame paid its
+    // page faults again (a sixth of the frame's cost). Keep them in the heap.
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    mallopt(M_TRIM_THRESHOLD, 512 << 20);
     std::string script;
     std::map<std::string, std::string> params;
     for (int k = 1; k < argc; ++k) {

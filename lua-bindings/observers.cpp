@@ -11,8 +11,9 @@ namespace grainlab::lua {
 
 void CheckpointObserver::observe(lua_State*, Session& s) { io::write_checkpoint(path_, save_scene(s.scene)); }
 
-VtkObserver::VtkObserver(std::uint64_t every, const std::string& dir, const std::string& name)
-    : Observer(every), series_(dir, name) {}
+VtkObserver::VtkObserver(std::uint64_t every, const std::string& dir, const std::string& name,
+                         io::VtkCompression compression)
+    : Observer(every), series_(dir, name, compression) {}
 
 void VtkObserver::observe(lua_State*, Session& s) {
     const io::ClumpFrame clumps = clump_frame(s.scene);

@@ -14,7 +14,8 @@ namespace grainlab::lua {
 
 class VtkObserver : public Observer {
 public:
-    VtkObserver(std::uint64_t every, const std::string& dir, const std::string& name);
+    VtkObserver(std::uint64_t every, const std::string& dir, const std::string& name,
+                io::VtkCompression compression);
     void observe(lua_State* L, Session& s) override;
 
 private:

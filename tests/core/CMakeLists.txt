@@ -17,6 +17,7 @@ add_executable(test_core
   test_invariance.cpp
   test_momentum.cpp
   test_rolling.cpp
+  test_threads.cpp
   test_time_step.cpp
   test_validation.cpp
   test_wall_contact.cpp

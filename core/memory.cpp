@@ -1,0 +1,40 @@
+#include "core/memory.hpp"
+
+#include "core/scene.hpp"
+
+namespace grainlab {
+
+namespace {
+
+template <typename T>
+std::size_t bytes(const std::vector<T>& v) {
+    return v.capacity() * sizeof(T);
+}
+
+template <typename... V>
+std::size_t bytes(const V&... v) {
+    return (bytes(v) + ...);
+}
+
+template <typename Pair>
+std::size_t pair_bytes(const PairSet<Pair>& p) {
+    return bytes(p.pairs, p.shear, p.dashpot, p.rolling);
+}
+
+}  // namespace
+
+MemoryUse memory_use(const Scene& s) {
+    MemoryUse m;
+    const DiskStore& d = s.disks_;
+    const ClumpStore& c = s.clumps_;
+    m.bodies = bytes(d.kin, d.load, d.inv_mass, d.inv_inertia, d.angle, d.origin, d.ref, d.id, d.applied, d.clump) +
+               bytes(c.id, c.tmpl, c.fixity, c.scale, c.pos, c.vel, c.angle, c.w, c.rot, c.mass, c.inertia,
+                     c.inv_mass, c.inv_inertia, c.applied, c.first, c.member_row, c.member_offset) +
+               bytes(s.row_of_id_) + s.id_is_clump_.capacity() / 8;
+    m.pairs = pair_bytes(s.disk_pairs_) + pair_bytes(s.wall_pairs_) + bytes(s.deferred_);
+    m.pair_build = s.broad_.memory_bytes() +
+                   bytes(s.fresh_disk_pairs_, s.scratch_disk_pairs_, s.fresh_wall_pairs_, s.scratch_wall_pairs_);
+    return m;
+}
+
+}  // namespace grainlab

@@ -1,0 +1,20 @@
+// Bytes a scene holds in its arrays (capacities, so what is really allocated):
+// the figure behind "memory per disk including contacts and the pair list".
+#pragma once
+
+#include <cstddef>
+
+namespace grainlab {
+
+class Scene;
+
+struct MemoryUse {
+    std::size_t bodies = 0;       // disk rows, clumps, id maps
+    std::size_t pairs = 0;        // candidate pairs with their contact state
+    std::size_t pair_build = 0;   // the broad phase's grid and the rebuild's lists kept for reuse
+    std::size_t total() const { return bodies + pairs + pair_build; }
+};
+
+MemoryUse memory_use(const Scene& scene);
+
+}  // namespace grainlab
