@@ -37,8 +37,9 @@ Packing& packing(std::size_t count, Law law) {
         } else {
             it = cache.emplace(key, grainlab::bench::make_dense_packing(spec)).first;
         }
-        // Slow enough to stay quasi-static, fast enough that the pair list is rebuilt now and then.
-        grainlab::bench::start_compression(it->second, 0.5);
+        // Slow enough to stay quasi-static, fast enough that the pair list is rebuilt now and then:
+        // 0.09 m/s, a strain rate of 0.5/s of the 5792-disk box (180 mm high).
+        grainlab::bench::start_compression(it->second, 0.09);
     }
     return it->second;
 }

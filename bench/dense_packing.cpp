@@ -95,12 +95,12 @@ Packing make_tiled_packing(const Packing& tile, std::size_t count) {
                 d.material = k.mat;
                 s.add_disk(d);
             }
-    s.step(200);   // settle the seams between tiles
+    s.step(1000);   // settle the seams between tiles (until the pair list lasts as long as in one tile)
     return p;
 }
 
-void start_compression(Packing& p, double strain_rate) {
-    p.scene->wall(p.top_wall).velocity = {0.0, -strain_rate * p.height};
+void start_compression(Packing& p, double speed) {
+    p.scene->wall(p.top_wall).velocity = {0.0, -speed};
 }
 
 }  // namespace grainlab::bench

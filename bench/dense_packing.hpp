@@ -36,7 +36,9 @@ Packing make_dense_packing(const PackingSpec& spec);
 // million disks in seconds, where radius expansion would take an hour.
 Packing make_tiled_packing(const Packing& tile, std::size_t count);
 
-// Move the top wall down at `strain_rate` (1/s) of the box height.
-void start_compression(Packing& p, double strain_rate);
+// Move the top wall down at `speed` [m/s]. The same speed at every size (not
+// the same strain rate): disks then move as far per step near the wall, and
+// the pair list is rebuilt about as often, at 1k disks as at 1M.
+void start_compression(Packing& p, double speed);
 
 }  // namespace grainlab::bench

@@ -12,6 +12,9 @@ namespace {
 // the deferred buffer (cross pairs).
 constexpr unsigned kDeferSecond = 1u << kContactEffectBits;
 
+// Pairs ahead whose second body the disk-disk kernel fetches into the cache.
+constexpr std::size_t kPrefetchAhead = 16;
+
 // Normal force with the dashpot: c = 2 z sqrt(m_eff kn), on the approach speed
 // at the last half step. The dashpot may pull (as PFC's default full-normal
 // mode); the elastic part alone caps slip. Its work over [n-1, n] is taken by
@@ -55,6 +58,14 @@ struct DiskContact {
         double elastic = 0.0, slip = 0.0, viscous = 0.0, roll = 0.0;
         for (std::size_t k = a.begin; k < a.end; ++k) {
             const std::uint32_t i = pairs[k].i, j = pairs[k].j;
+            // The first bodies come in row order (the hardware prefetcher follows
+            // them); the second bodies jump about the rows, which at a million
+            // disks means a miss to memory per pair unless fetched ahead.
+            if (k + kPrefetchAhead < a.end) {
+                const std::uint32_t ahead = pairs[k + kPrefetchAhead].j;
+                __builtin_prefetch(kin + ahead, 0);
+                __builtin_prefetch(load + ahead, 1);
+            }
             // The second body's load: its own, or the deferred slot of a cross pair.
             Load& lj = has(E, kDeferSecond) ? a.deferred[k - a.begin] : load[j];
             if constexpr (has(E, kDeferSecond)) lj = Load{};

@@ -5,6 +5,7 @@
 //   -> energy ledger -> pair-list check (rebuild, time step).
 // Kernels are picked once per call of step() for the scene's effect set.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 
@@ -174,23 +175,30 @@ void Scene::bound_groups() {
     for (auto& loads : wall_loads_) loads.resize(walls_.size());
 }
 
-// Part 0: the cross pairs (second body deferred), its own pairs, its wall
-// pairs; part 1: its own pairs and wall pairs. Then, in order, the deferred
-// loads onto part 1's bodies and the wall loads of part 0 + part 1.
+// Part 0: the cross pairs (second body deferred) first, then its own pairs
+// and wall pairs; part 1: its own pairs and wall pairs, then the deferred
+// loads onto its bodies, once part 0 is past the cross pairs (on one thread,
+// long since). Then the wall loads of part 0 + part 1.
 void Scene::contact_stage(std::array<EnergyStep, kParts>& e, DiskContactFn disk, DiskContactFn cross,
                           WallContactFn on_walls) {
     for (auto& loads : wall_loads_) std::fill(loads.begin(), loads.end(), WallLoad{});
+    std::atomic<bool> cross_done{false};
     auto job = [&](unsigned part) {
         const ContactArgs base{disks_.kin.data(), disks_.load.data(), materials_.pairs.data(),
                                static_cast<unsigned>(materials_.size()), dt_, &e[part]};
-        if (part == 0)
+        if (part == 0) {
             cross(DiskContactArgs{base, &disk_pairs_, disk_groups_[0], disk_groups_[1], deferred_.data()});
+            cross_done.store(true, std::memory_order_release);
+        }
         disk(DiskContactArgs{base, &disk_pairs_, disk_groups_[part + 1], disk_groups_[part + 2], nullptr});
         on_walls(WallContactArgs{base, &wall_pairs_, wall_groups_[part], wall_groups_[part + 1], &walls_,
-                             wall_loads_[part].data()});
+                                 wall_loads_[part].data()});
+        if (part == 1) {
+            while (!cross_done.load(std::memory_order_acquire)) pause_briefly();
+            apply_deferred(disk_pairs_, disk_groups_[0], disk_groups_[1], deferred_.data(), disks_.load.data());
+        }
     };
     team_.run(job);
-    apply_deferred(disk_pairs_, disk_groups_[0], disk_groups_[1], deferred_.data(), disks_.load.data());
     for (std::size_t w = 0; w < walls_.size(); ++w) {
         const WallLoad &l0 = wall_loads_[0][w], &l1 = wall_loads_[1][w];
         Wall& wall_w = walls_[w];

@@ -16,6 +16,8 @@ namespace {
 constexpr auto kSpinFor = std::chrono::microseconds(200);
 }
 
+void pause_briefly() { GRAINLAB_PAUSE(); }
+
 void Signal::post() {
     value_.fetch_add(1, std::memory_order_release);
     // An empty critical section orders this post after a waiter's last check

@@ -19,6 +19,9 @@ namespace grainlab {
 
 constexpr unsigned kParts = 2;
 
+// A spin-wait pause (the CPU's hint that this is a spin loop).
+void pause_briefly();
+
 // A counter one thread advances and another waits on: spin, then block.
 class Signal {
 public:

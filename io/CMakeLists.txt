@@ -21,6 +21,7 @@ endif()
 
 add_library(grainlab_io STATIC
   vtk_series.cpp
+  vtk_writer_thread.cpp
   hdf5_history.cpp
   checkpoint_file.cpp
 )

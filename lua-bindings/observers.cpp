@@ -16,9 +16,11 @@ VtkObserver::VtkObserver(std::uint64_t every, const std::string& dir, const std:
     : Observer(every), series_(dir, name, compression) {}
 
 void VtkObserver::observe(lua_State*, Session& s) {
-    const io::ClumpFrame clumps = clump_frame(s.scene);
+    io::ClumpFrame clumps = clump_frame(s.scene);
+    std::optional<io::ClumpFrame> maybe_clumps;
+    if (clumps.size()) maybe_clumps = std::move(clumps);
     series_.write(static_cast<std::int64_t>(s.scene.steps()), s.scene.time(), disk_frame(s.scene),
-                  wall_frame(s.scene), contact_frame(s.scene), clumps.size() ? &clumps : nullptr);
+                  wall_frame(s.scene), contact_frame(s.scene), std::move(maybe_clumps));
 }
 
 std::vector<HistoryColumn> builtin_columns(const Scene& scene) {

@@ -8,6 +8,7 @@
 
 #include "io/hdf5_history.hpp"
 #include "io/vtk_series.hpp"
+#include "io/vtk_writer_thread.hpp"
 #include "lua-bindings/session.hpp"
 
 namespace grainlab::lua {
@@ -16,10 +17,12 @@ class VtkObserver : public Observer {
 public:
     VtkObserver(std::uint64_t every, const std::string& dir, const std::string& name,
                 io::VtkCompression compression);
+    // Takes the snapshots; a background thread writes them (io/vtk_writer_thread.hpp).
     void observe(lua_State* L, Session& s) override;
+    void close() override { series_.finish(); }
 
 private:
-    io::VtkSeries series_;
+    io::VtkWriterThread series_;
 };
 
 // What a built-in column reads; contact counts are computed once per row.

@@ -2,6 +2,7 @@
 // what matters is that other tools see the data, not that we can parse it.
 #include "io/hdf5_history.hpp"
 #include "io/vtk_series.hpp"
+#include "io/vtk_writer_thread.hpp"
 
 #include <csignal>
 #include <cstdlib>
@@ -256,6 +257,30 @@ TEST_F(IoTest, FailedWriteNamesTheFileAndDoesNotCountTheFrame) {
             << e.what();
     }
     EXPECT_EQ(series.frames(), 0u);
+}
+
+// The background writer: frames land in order, and a failed frame is reported
+// by the next hand-over (or by finish) with the file's name.
+TEST_F(IoTest, WriterThreadWritesFramesAndReportsAFailureLater) {
+    {
+        VtkWriterThread writer(dir / "ok", "run", VtkCompression::lz4);
+        for (int k = 0; k < 3; ++k) writer.write(k, 0.1 * k, make_disks(5), make_walls(1), make_contacts(2), {});
+        writer.finish();
+    }
+    for (const char* f : {"run_particles_000002.vtp", "run_contacts_000002.vtp", "run.pvd"})
+        EXPECT_TRUE(fs::exists(dir / "ok" / f)) << f;
+
+    VtkWriterThread writer(dir / "out", "run", VtkCompression::none);
+    fs::remove_all(dir / "out");
+    std::ofstream(dir / "out") << "in the way";
+    writer.write(0, 0.0, make_disks(2), make_walls(1), make_contacts(1), {});   // accepted, fails in the thread
+    try {
+        writer.finish();
+        FAIL() << "expected std::runtime_error";
+    } catch (const std::runtime_error& e) {
+        EXPECT_TRUE(contains(e.what(), (dir / "out" / "run_particles_000000.vtp").string())) << e.what();
+    }
+    writer.finish();   // reported once
 }
 
 TEST_F(IoTest, FullDiskIsReportedAndLeavesNoFile) {
