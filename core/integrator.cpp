@@ -1,3 +1,6 @@
+// First: it includes the intrinsics header inside a warning suppression.
+#include "core/integrator_avx512.hpp"
+
 #include "core/integrator.hpp"
 
 #include <algorithm>
@@ -122,7 +125,19 @@ struct DiskLeapfrog {
         // (0 * inf and 0 * NaN are NaN): a free check that survives std::max.
         double max_d2 = 0.0, poison = 0.0;
         Sums sums;
-        for (std::size_t k = a.begin; k < a.end; ++k) {
+        std::size_t first = a.begin;
+#if defined(__AVX512F__)
+        if constexpr ((I & (kIEnergy | kIFixity | kIApplied)) == 0) {
+            const std::size_t blocks = (a.end - a.begin) / 8;
+            const avx512::Block b = avx512::advance_disks<(I & kIDamping) != 0, (I & kIGravity) != 0>(
+                kin, load, ref, angle, inv_mass, inv_inertia, a.begin, blocks, a.gravity, a.local_damping,
+                a.dt_velocity, a.dt);
+            max_d2 = b.max_d2;
+            poison = b.poison;
+            first += 8 * blocks;   // the rest one by one below
+        }
+#endif
+        for (std::size_t k = first; k < a.end; ++k) {
             DiskKin d = kin[k];
             const Load f = load[k];
             load[k] = Load{};

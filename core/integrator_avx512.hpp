@@ -1,0 +1,126 @@
+// The free-disk leapfrog eight disks at a time with AVX-512, for the plain
+// variants (no energy bookkeeping, held degrees of freedom or applied loads):
+// the scalar loop spent ~70 instructions a disk, this ~15. Eight 64-byte
+// DiskKin records are one 8 x 8 block of doubles: transposed into a register
+// per field, advanced, transposed back. Same operations in the same order as
+// the scalar advance<I> (core/integrator.cpp), multiply-adds written out as
+// the FMAs the compiler makes of the scalar code.
+#pragma once
+
+#if defined(__AVX512F__)
+// GCC 12's AVX-512 intrinsics pass an "undefined" register to their masked
+// builtins and then warn that it is uninitialised (a known false positive);
+// the warnings are located in the intrinsics header, so it is included here,
+// first, inside the suppression.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+
+#include <cstddef>
+
+#include "core/disks.hpp"
+
+namespace grainlab::avx512 {
+
+// Rows to columns of an 8 x 8 block of doubles (its own inverse).
+inline void transpose8(__m512d r[8]) {
+    __m512d t[8], u[8];
+    for (int k = 0; k < 4; ++k) {
+        t[2 * k] = _mm512_unpacklo_pd(r[2 * k], r[2 * k + 1]);
+        t[2 * k + 1] = _mm512_unpackhi_pd(r[2 * k], r[2 * k + 1]);
+    }
+    const __m512i lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+    const __m512i hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+    for (int k = 0; k < 2; ++k) {
+        u[4 * k + 0] = _mm512_permutex2var_pd(t[4 * k + 0], lo, t[4 * k + 2]);
+        u[4 * k + 1] = _mm512_permutex2var_pd(t[4 * k + 0], hi, t[4 * k + 2]);
+        u[4 * k + 2] = _mm512_permutex2var_pd(t[4 * k + 1], lo, t[4 * k + 3]);
+        u[4 * k + 3] = _mm512_permutex2var_pd(t[4 * k + 1], hi, t[4 * k + 3]);
+    }
+    const __m512i first = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0);
+    const __m512i second = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
+    // u[0]: columns 0|4 of rows 0-3, u[1]: 2|6, u[2]: 1|5, u[3]: 3|7; u[4..7] the same for rows 4-7.
+    r[0] = _mm512_permutex2var_pd(u[0], first, u[4]);
+    r[4] = _mm512_permutex2var_pd(u[0], second, u[4]);
+    r[2] = _mm512_permutex2var_pd(u[1], first, u[5]);
+    r[6] = _mm512_permutex2var_pd(u[1], second, u[5]);
+    r[1] = _mm512_permutex2var_pd(u[2], first, u[6]);
+    r[5] = _mm512_permutex2var_pd(u[2], second, u[6]);
+    r[3] = _mm512_permutex2var_pd(u[3], first, u[7]);
+    r[7] = _mm512_permutex2var_pd(u[3], second, u[7]);
+}
+
+// sign(v) in {-1, 0, 1} per lane.
+inline __m512d sign(__m512d v) {
+    const __m512d zero = _mm512_setzero_pd();
+    const __mmask8 pos = _mm512_cmp_pd_mask(v, zero, _CMP_GT_OQ), neg = _mm512_cmp_pd_mask(v, zero, _CMP_LT_OQ);
+    return _mm512_mask_blend_pd(neg, _mm512_mask_blend_pd(pos, zero, _mm512_set1_pd(1.0)), _mm512_set1_pd(-1.0));
+}
+
+struct Block {
+    double max_d2 = 0.0, poison = 0.0;
+};
+
+// Advances free disks [begin, begin + 8 n). Damping and gravity as the flags say.
+template <bool Damping, bool Gravity>
+Block advance_disks(DiskKin* __restrict kin, Load* __restrict load, const Vec2* __restrict ref,
+                    double* __restrict angle, const double* __restrict inv_mass,
+                    const double* __restrict inv_inertia, std::size_t begin, std::size_t n, Vec2 gravity,
+                    double alpha, double dt_velocity, double dt) {
+    const __m512d hv = _mm512_set1_pd(dt_velocity), hx = _mm512_set1_pd(dt);
+    const __m512d neg_alpha = _mm512_set1_pd(-alpha);
+    const __m512d gx = _mm512_set1_pd(gravity.x), gy = _mm512_set1_pd(gravity.y);
+    const __m512d zero = _mm512_setzero_pd();
+    // Load is {fx, fy, t}: 24 doubles for 8 disks; pick every third.
+    const __m512i fx_a = _mm512_set_epi64(0, 0, 15, 12, 9, 6, 3, 0), fx_b = _mm512_set_epi64(13, 10, 5, 4, 3, 2, 1, 0);
+    const __m512i fy_a = _mm512_set_epi64(0, 0, 0, 13, 10, 7, 4, 1), fy_b = _mm512_set_epi64(14, 11, 8, 4, 3, 2, 1, 0);
+    const __m512i t_a = _mm512_set_epi64(0, 0, 0, 14, 11, 8, 5, 2), t_b = _mm512_set_epi64(15, 12, 9, 4, 3, 2, 1, 0);
+    const __m512i even = _mm512_set_epi64(14, 12, 10, 8, 6, 4, 2, 0), odd = _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1);
+    __m512d max_d2 = zero, poison = zero;
+    for (std::size_t b = 0; b < n; ++b) {
+        const std::size_t k = begin + 8 * b;
+        double* rows = &kin[k].x;
+        __m512d r[8];
+        for (int q = 0; q < 8; ++q) r[q] = _mm512_load_pd(rows + 8 * q);
+        transpose8(r);   // r[0..7] = x, y, vx, vy, w, r, m, (mat, fixity)
+        double* l = &load[k].fx;
+        const __m512d l0 = _mm512_loadu_pd(l), l1 = _mm512_loadu_pd(l + 8), l2 = _mm512_loadu_pd(l + 16);
+        __m512d fx = _mm512_permutex2var_pd(_mm512_permutex2var_pd(l0, fx_a, l1), fx_b, l2);
+        __m512d fy = _mm512_permutex2var_pd(_mm512_permutex2var_pd(l0, fy_a, l1), fy_b, l2);
+        __m512d ft = _mm512_permutex2var_pd(_mm512_permutex2var_pd(l0, t_a, l1), t_b, l2);
+        _mm512_storeu_pd(l, zero);
+        _mm512_storeu_pd(l + 8, zero);
+        _mm512_storeu_pd(l + 16, zero);
+        if constexpr (Gravity) {
+            fx = _mm512_fmadd_pd(r[6], gx, fx);
+            fy = _mm512_fmadd_pd(r[6], gy, fy);
+        }
+        __m512d dfx = zero, dfy = zero, dft = zero;
+        if constexpr (Damping) {
+            dfx = _mm512_mul_pd(_mm512_mul_pd(neg_alpha, _mm512_abs_pd(fx)), sign(r[2]));
+            dfy = _mm512_mul_pd(_mm512_mul_pd(neg_alpha, _mm512_abs_pd(fy)), sign(r[3]));
+            dft = _mm512_mul_pd(_mm512_mul_pd(neg_alpha, _mm512_abs_pd(ft)), sign(r[4]));
+        }
+        const __m512d im = _mm512_loadu_pd(inv_mass + k), ii = _mm512_loadu_pd(inv_inertia + k);
+        r[2] = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_add_pd(fx, dfx), im), hv, r[2]);
+        r[3] = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_add_pd(fy, dfy), im), hv, r[3]);
+        r[4] = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_add_pd(ft, dft), ii), hv, r[4]);
+        r[0] = _mm512_fmadd_pd(r[2], hx, r[0]);
+        r[1] = _mm512_fmadd_pd(r[3], hx, r[1]);
+        _mm512_storeu_pd(angle + k, _mm512_fmadd_pd(r[4], hx, _mm512_loadu_pd(angle + k)));
+        const __m512d ref0 = _mm512_loadu_pd(&ref[k].x), ref1 = _mm512_loadu_pd(&ref[k + 4].x);
+        const __m512d ex = _mm512_sub_pd(r[0], _mm512_permutex2var_pd(ref0, even, ref1));
+        const __m512d ey = _mm512_sub_pd(r[1], _mm512_permutex2var_pd(ref0, odd, ref1));
+        const __m512d e2 = _mm512_fmadd_pd(ex, ex, _mm512_mul_pd(ey, ey));
+        max_d2 = _mm512_max_pd(max_d2, e2);
+        poison = _mm512_add_pd(poison, _mm512_mul_pd(zero, _mm512_add_pd(e2, r[4])));
+        transpose8(r);
+        for (int q = 0; q < 8; ++q) _mm512_store_pd(rows + 8 * q, r[q]);
+    }
+    return {_mm512_reduce_max_pd(max_d2), _mm512_reduce_add_pd(poison)};
+}
+
+}  // namespace grainlab::avx512
+#pragma GCC diagnostic pop
+#endif
