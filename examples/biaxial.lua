@@ -24,6 +24,7 @@ local p = grainlab.params{
     seed = 1,
     out = "",                  -- default out/biaxial-<family>
     frames = 24,
+    threads = 1,               -- 1 or 2: the same results bit for bit
 }
 if p.family ~= "disks" and p.family ~= "clumps" then
     error("family must be 'disks' or 'clumps', got '" .. p.family .. "'")
@@ -34,7 +35,8 @@ local width = 0.09 * math.sqrt(p.count / 5792)
 local height = 2 * width
 local density, diameter = 2650, 1.75e-3
 
-local scene = grainlab.scene{local_damping = p.damping}
+local wall_t0 = grainlab.clock()
+local scene = grainlab.scene{local_damping = p.damping, threads = p.threads}
 local mu_r, label = 0, string.format("clumps, delta = %.2f", p.delta)
 if p.family == "disks" then
     mu_r = p.mu_r >= 0 and p.mu_r or grainlab.equivalent_rolling_friction(p.delta)
@@ -74,8 +76,10 @@ biaxial.print_results(r, label)
 local achieved = {}
 for _, row in ipairs(rows) do achieved[#achieved + 1] = row.inertial_number end
 table.sort(achieved)
-print(string.format("shear: %d steps, strain rate %.4g 1/s, inertial number %.3g (median achieved %.3g); %.1f s CPU in all",
-                    shear_steps_done, rate, p.inertial_number, achieved[(#achieved + 1) // 2], os.clock() - t0))
+print(string.format("shear: %d steps, strain rate %.4g 1/s, inertial number %.3g (median achieved %.3g); "
+                    .. "%.1f s CPU, %.1f s wall in all (%d thread%s)",
+                    shear_steps_done, rate, p.inertial_number, achieved[(#achieved + 1) // 2], os.clock() - t0,
+                    grainlab.clock() - wall_t0, p.threads, p.threads == 1 and "" or "s"))
 local attributes = {family = p.family, grains = p.count, inertial_number = p.inertial_number,
                     strain_rate = rate, confining = p.confining, local_damping = p.damping, mu_r = mu_r,
                     delta = p.delta, shear_steps = shear_steps_done}
