@@ -6,6 +6,7 @@ add_library(grainlab_core STATIC
   archive.cpp
   broad_phase.cpp
   clump_template.cpp
+  clumps.cpp
   contact_kernels.cpp
   disks.cpp
   fill.cpp

@@ -30,6 +30,8 @@ struct ClumpStore {
     std::vector<Vec2> member_offset;
 
     std::size_t size() const { return id.size(); }
+    // Clump k of the result is clump order[k] of this store (members follow).
+    void permute(const std::vector<std::uint32_t>& order);
 };
 
 // (cos, sin) of `r`'s angle turned by the small angle d: a rotation by d's

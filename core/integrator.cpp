@@ -159,41 +159,55 @@ struct ClumpLeapfrog {
     static double run(const IntegratorArgs& a) {
         DiskStore& s = *a.disks;
         ClumpStore& c = *a.clumps;
-        DiskKin* kin = s.kin.data();
-        Load* load = s.load.data();
+        // As the disk loop: restrict pointers and the body in locals, or every
+        // store into one array forces reloads from all the others.
+        DiskKin* __restrict kin = s.kin.data();
+        Load* __restrict load = s.load.data();
+        const Vec2* __restrict ref = s.ref.data();
+        double* __restrict member_angle = s.angle.data();
+        const std::uint32_t* __restrict first = c.first.data();
+        const std::uint32_t* __restrict member_row = c.member_row.data();
+        const Vec2* __restrict member_offset = c.member_offset.data();
+        Vec2* __restrict pos = c.pos.data();
+        Vec2* __restrict vel = c.vel.data();
+        Vec2* __restrict rot = c.rot.data();
+        double* __restrict omega = c.w.data();
+        double* __restrict angle = c.angle.data();
         double max_d2 = 0.0, poison = 0.0;
         Sums sums;
         for (std::size_t k = a.begin; k < a.end; ++k) {
             // Gather: the members' forces, and their moments about the centroid.
-            const Vec2 centre = c.pos[k];
+            Vec2 p = pos[k], v = vel[k];
+            double w = omega[k], turn = angle[k];
             Load f;
-            for (std::uint32_t m = c.first[k]; m < c.first[k + 1]; ++m) {
-                const std::uint32_t row = c.member_row[m];
+            for (std::uint32_t m = first[k]; m < first[k + 1]; ++m) {
+                const std::uint32_t row = member_row[m];
                 const Load l = load[row];
                 load[row] = Load{};
                 f.fx += l.fx;
                 f.fy += l.fy;
-                f.t += l.t + cross(Vec2{kin[row].x, kin[row].y} - centre, {l.fx, l.fy});
+                f.t += l.t + cross(Vec2{kin[row].x, kin[row].y} - p, {l.fx, l.fy});
             }
             const Load* applied = (I & kIApplied) != 0 ? &c.applied[k] : nullptr;
-            advance<I>(c.pos[k].x, c.pos[k].y, c.vel[k].x, c.vel[k].y, c.w[k], c.angle[k], f, applied, c.mass[k],
-                       c.inv_mass[k], c.inertia[k], c.inv_inertia[k], c.fixity[k], a, sums);
+            advance<I>(p.x, p.y, v.x, v.y, w, turn, f, applied, c.mass[k], c.inv_mass[k], c.inertia[k],
+                       c.inv_inertia[k], c.fixity[k], a, sums);
+            pos[k] = p, vel[k] = v, omega[k] = w, angle[k] = turn;
             // Place the members: x = X + R(angle) offset, v = V + w x (x - X).
-            c.rot[k] = turned(c.rot[k], c.w[k] * a.dt);
-            const double cs = c.rot[k].x, sn = c.rot[k].y;
-            for (std::uint32_t m = c.first[k]; m < c.first[k + 1]; ++m) {
-                const std::uint32_t row = c.member_row[m];
-                const Vec2 arm = rotate(c.member_offset[m], cs, sn);
+            const Vec2 r = turned(rot[k], w * a.dt);
+            rot[k] = r;
+            for (std::uint32_t m = first[k]; m < first[k + 1]; ++m) {
+                const std::uint32_t row = member_row[m];
+                const Vec2 arm = rotate(member_offset[m], r.x, r.y);
                 DiskKin& d = kin[row];
-                d.x = c.pos[k].x + arm.x;
-                d.y = c.pos[k].y + arm.y;
-                d.vx = c.vel[k].x - c.w[k] * arm.y;
-                d.vy = c.vel[k].y + c.w[k] * arm.x;
-                d.w = c.w[k];
-                s.angle[row] = c.angle[k];
-                const double ex = d.x - s.ref[row].x, ey = d.y - s.ref[row].y, e2 = ex * ex + ey * ey;
+                d.x = p.x + arm.x;
+                d.y = p.y + arm.y;
+                d.vx = v.x - w * arm.y;
+                d.vy = v.y + w * arm.x;
+                d.w = w;
+                member_angle[row] = turn;
+                const double ex = d.x - ref[row].x, ey = d.y - ref[row].y, e2 = ex * ex + ey * ey;
                 max_d2 = std::max(max_d2, e2);
-                poison += 0.0 * (e2 + d.w);
+                poison += 0.0 * (e2 + w);
             }
         }
         book<I>(a, sums);

@@ -170,6 +170,7 @@ private:
     friend MemoryUse memory_use(const Scene&);
     void rebuild();
     void sort_by_cell();
+    void sort_clumps_by_rows();
     void permute_rows(const std::vector<std::uint32_t>& order);
     void place_members(std::size_t clump);
     bool needs_rebuild(double max_disk_d2) const;

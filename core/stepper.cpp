@@ -47,6 +47,29 @@ void Scene::sort_by_cell() {
     permute_rows(order);
     free_disks_ = free_disks();
     partitioned_ = true;
+    sort_clumps_by_rows();
+}
+
+// Clumps in the order of their members' rows (the lowest row of each): the
+// clump stage then walks the member rows in memory order instead of jumping
+// about them (the clumps' creation order is anywhere in space).
+void Scene::sort_clumps_by_rows() {
+    ClumpStore& c = clumps_;
+    std::vector<std::uint32_t> lowest(c.size()), order(c.size());
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        lowest[k] = kDroppedRow;
+        for (std::uint32_t m = c.first[k]; m < c.first[k + 1]; ++m) lowest[k] = std::min(lowest[k], c.member_row[m]);
+        order[k] = static_cast<std::uint32_t>(k);
+    }
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return lowest[a] < lowest[b]; });
+    bool sorted = true;
+    for (std::size_t k = 0; k < order.size(); ++k) sorted = sorted && order[k] == k;
+    if (sorted) return;
+    c.permute(order);
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        row_of_id_[c.id[k]] = k;
+        for (std::uint32_t m = c.first[k]; m < c.first[k + 1]; ++m) disks_.clump[c.member_row[m]] = std::uint32_t(k);
+    }
 }
 
 void Scene::report_bad_state() const {

@@ -106,8 +106,9 @@ void move_into_place(const fs::path& tmp, const fs::path& path) {
     std::error_code ec;
     fs::rename(tmp, path, ec);
     if (ec) {
+        const std::string why = ec.message();   // before the clean-up reuses ec
         fs::remove(tmp, ec);
-        fail("cannot rename a temporary file onto", path, ec.message());
+        fail("cannot rename a temporary file onto", path, why);
     }
 }
 

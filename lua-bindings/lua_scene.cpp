@@ -18,7 +18,15 @@
 namespace grainlab::lua {
 
 Session::~Session() {
-    for (auto& o : observers) o->close();
+    // A destructor must not throw: a writer's late failure (a frame written in
+    // the background) is reported here, on stderr.
+    for (auto& o : observers) {
+        try {
+            o->close();
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "grainlab: closing an output: %s\n", e.what());
+        }
+    }
     if (L)
         for (const Callback& c : callbacks) luaL_unref(L, LUA_REGISTRYINDEX, c.ref);
 }

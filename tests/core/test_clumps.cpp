@@ -700,7 +700,7 @@ TEST(ClumpTimeStep, DenseClumpPackingAtAutomaticStepStaysBounded) {
     // 1e-4 m/s, the same at half the step), so "not growing" is measured on
     // the mechanical energy, which only an unstable scheme can raise.
     double worst_excess = -INFINITY, ke_window_max = 0.0, ke = 0.0, stored0 = 0.0, dissipated0 = 0.0;
-    double stored_rise = -INFINITY;
+    double stored_rise = -INFINITY, window_contacts = 0.0;
     const int settle = 100, window = 50;
     for (int n = 0; n < settle + window; ++n) {
         s.step(1000);
@@ -713,6 +713,7 @@ TEST(ClumpTimeStep, DenseClumpPackingAtAutomaticStepStaysBounded) {
         if (n >= settle) {
             ke_window_max = std::max(ke_window_max, ke);
             stored_rise = std::max(stored_rise, s.energy().stored() - stored0);
+            window_contacts += double(s.contact_count()) / window;
         }
         if (n % 10 == 9)
             std::printf("  step %llu: kinetic %.4g J, stored %.6g J, %zu contacts, dt %.4g s\n",
@@ -738,7 +739,10 @@ TEST(ClumpTimeStep, DenseClumpPackingAtAutomaticStepStaysBounded) {
     EXPECT_LT(ke_window_max, 5e-3 * released);   // a resting pile, not heating up
     report("imbalance / dissipated", e.imbalance() / e.dissipated(), 0.0, 1e-2);
     EXPECT_LT(std::fabs(e.imbalance()), 1e-2 * e.dissipated());
-    EXPECT_GT(s.contact_count(), 150u);  // a packing, not a gas
+    // A packing, not a gas: ~150 contacts on average (a gas of 100 clumps has a
+    // handful). The count at any one moment swings by a third as the pile
+    // creeps, which is why the mean over the window is tested.
+    EXPECT_GT(window_contacts, 100.0);
     // All clumps and members inside the box (overlaps with walls ~1e-7 m).
     std::size_t outside = 0;
     for (std::size_t k = 0; k < s.disks().size(); ++k) {
