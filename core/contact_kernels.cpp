@@ -12,8 +12,10 @@ namespace {
 // the deferred buffer (cross pairs).
 constexpr unsigned kDeferSecond = 1u << kContactEffectBits;
 
-// Pairs ahead whose second body the disk-disk kernel fetches into the cache.
-constexpr std::size_t kPrefetchAhead = 16;
+// Pairs ahead whose second body the disk-disk kernel fetches into the cache:
+// 32 hides a miss to memory at 1M disks (30.6 ns per disk-step against 33.5
+// with 16), and costs nothing at 5792.
+constexpr std::size_t kPrefetchAhead = 32;
 
 // Normal force with the dashpot: c = 2 z sqrt(m_eff kn), on the approach speed
 // at the last half step. The dashpot may pull (as PFC's default full-normal
