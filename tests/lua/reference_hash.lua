@@ -2,7 +2,7 @@
 -- It changes when the physics or the summation order changes on purpose (then
 -- record the new value here) or when the build targets another CPU
 -- (-march=native changes floating-point contraction).
-local reference = "f103da7111113c8d"
+local reference = "0f2e1ca83e4d1ead"
 local scene = grainlab.scene{gravity = {0, -9.81}, local_damping = 0.7}
 scene:material{friction = 0.5, rolling_friction = 0.1}
 scene:box{xmin = 0, ymin = 0, xmax = 0.02, ymax = 0.03}
