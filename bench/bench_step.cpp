@@ -2,6 +2,7 @@
 //   build/bench/bench_step --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <map>
 
 #include "bench/dense_packing.hpp"
@@ -59,6 +60,9 @@ void report(benchmark::State& state, const grainlab::Scene& s, std::uint64_t ste
     state.counters["broad_phase_share"] = (t1.broad_phase - t0.broad_phase) / total;
     state.counters["contact_share"] = (t1.contacts - t0.contacts) / total;
     state.counters["disks"] = double(s.disks().size());
+    // Pairs between the two parts of the decomposition: what part 0 does alone.
+    const auto groups = s.pair_groups();
+    state.counters["cross_pair_share"] = double(groups[0]) / double(std::max<std::size_t>(1, groups[0] + groups[1] + groups[2]));
     state.counters["bytes_per_disk"] = double(grainlab::memory_use(s).total()) / double(s.disks().size());
     state.counters["steps_per_rebuild"] = double(steps) / double(std::max<std::uint64_t>(1, t1.rebuilds - t0.rebuilds));
 }
@@ -114,8 +118,6 @@ void threads(benchmark::State& state) {
         steps += 100;
     }
     report(state, s, steps, t0);
-    const auto groups = s.pair_groups();
-    state.counters["cross_pair_share"] = double(groups[0]) / double(groups[0] + groups[1] + groups[2]);
 }
 
 void frictionless(benchmark::State& state) { run(state, Law::frictionless); }
