@@ -194,7 +194,10 @@ local results = {}
 for _, v in ipairs(variants) do results[v] = {} end
 local hash
 for run = 1, p.repeats do
-    for _, v in ipairs(variants) do
+    -- Each round starts one variant further on: on a shared machine a slow
+    -- spell then hits different variants in different rounds.
+    for i = 1, #variants do
+        local v = variants[(i + run - 2) % #variants + 1]
         local r = measure(v)
         table.insert(results[v], r)
         hash = hash or r.hash

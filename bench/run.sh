@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every benchmark, one command (about 15 minutes on 2 cores); results with the
+# Every benchmark, one command (about 20 minutes on 2 cores); results with the
 # machine's CPU model on their first line:
 #   bench/results/step.csv        Google Benchmark, medians of 3: ns per
 #                                 particle-step per law and effect, 1k-1M disks,
@@ -17,7 +17,10 @@ mkdir -p bench/results
 out=bench/results/step.csv
 tmp=$(mktemp)
 trap 'rm -f "$tmp"' EXIT
+# Repetitions interleaved at random: a slow spell of the shared host (it
+# happens, for minutes, +40%) then spreads over the cases instead of one case.
 build/bench/bench_step --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
+  --benchmark_enable_random_interleaving=true \
   --benchmark_out="$tmp" --benchmark_out_format=csv "$@"
 {
   echo "# cpu: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores; $(date -u +%Y-%m-%d)"

@@ -41,8 +41,9 @@ template <unsigned E>
 inline double rolling_torque(double& state, double kr, double w_rel, double dt, double cap, double& elastic,
                              double& dissipated) {
     if (kr <= 0.0) return state = 0.0;
-    const double m = shear_update(state, kr, w_rel, dt, cap, dissipated);
-    if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * m * m / kr;
+    const double inv_kr = has(E, kTrackEnergy) ? 1.0 / kr : 0.0;
+    const double m = shear_update(state, kr, inv_kr, w_rel, dt, cap, dissipated);
+    if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * m * m * inv_kr;
     state = m;
     return m;
 }
@@ -99,14 +100,14 @@ struct DiskContact {
                 fn += dashpot_force<E>(c.kn, c.damping_ratio, A.m * B.m / (A.m + B.m), rvx * nx + rvy * ny, dt,
                                        dashpot[k], viscous);
             double fx = -fn * nx, fy = -fn * ny;
-            if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * fe * fe / c.kn;
+            if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * fe * fe * c.inv_kn;
             if constexpr (has(E, kFriction)) {
                 const double bi = A.r - 0.5 * overlap, bj = B.r - 0.5 * overlap;
                 double s = 0.0;
                 if (c.ks > 0.0) {
                     const double vt = -rvx * ny + rvy * nx + A.w * bi + B.w * bj;
-                    s = shear_update(shear[k], c.ks, vt, dt, c.friction * fe, slip);
-                    if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * s * s / c.ks;
+                    s = shear_update(shear[k], c.ks, c.inv_ks, vt, dt, c.friction * fe, slip);
+                    if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * s * s * c.inv_ks;
                 }
                 shear[k] = s;
                 fx -= s * ny;
@@ -192,13 +193,13 @@ struct WallContact {
                 fn += dashpot_force<E>(c.kn, c.damping_ratio, D.m, rvx * nrm.x + rvy * nrm.y, dt, dashpot[k],
                                        viscous);
             double fx = -fn * nrm.x, fy = -fn * nrm.y;
-            if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * fe * fe / c.kn;
+            if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * fe * fe * c.inv_kn;
             if constexpr (has(E, kFriction)) {
                 double s = 0.0;
                 if (c.ks > 0.0) {
                     const double vt = -rvx * nrm.y + rvy * nrm.x + D.w * arm;
-                    s = shear_update(shear[k], c.ks, vt, dt, c.friction * fe, slip);
-                    if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * s * s / c.ks;
+                    s = shear_update(shear[k], c.ks, c.inv_ks, vt, dt, c.friction * fe, slip);
+                    if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * s * s * c.inv_ks;
                 }
                 shear[k] = s;
                 fx -= s * nrm.y;

@@ -79,10 +79,12 @@ void apply_deferred(const DiskPairs& pairs, std::size_t begin, std::size_t end, 
 // quarter of the frictional kernel's time). The clamp is min/max, and the slip
 // work is multiplied by max(|s_trial| - cap, 0), which adds exactly zero to
 // the sum while the contact sticks.
-inline double shear_update(double s, double ks, double vt, double dt, double cap, double& slip_energy) {
+// `inv_k` is 1/ks (the slip work's divisor, read only for the bookkeeping).
+inline double shear_update(double s, double ks, double inv_k, double vt, double dt, double cap,
+                           double& slip_energy) {
     const double trial = s - ks * vt * dt;
     const double excess = std::max(std::fabs(trial) - cap, 0.0);
-    slip_energy += (std::copysign(1.0, trial) * s + cap) * excess / (2.0 * ks);
+    slip_energy += (std::copysign(1.0, trial) * s + cap) * excess * (0.5 * inv_k);
     return std::min(std::max(trial, -cap), cap);
 }
 

@@ -31,6 +31,8 @@ PairCoefficients combine(const Material& a, const Material& b) {
     // body without one (e.g. a wall) counts as rigid in rolling.
     const double ka = a.rolling_stiffness, kb = b.rolling_stiffness;
     c.rolling_stiffness = (ka > 0 && kb > 0) ? series(ka, kb) : std::max(ka, kb);
+    c.inv_kn = c.kn > 0 ? 1.0 / c.kn : 0.0;
+    c.inv_ks = c.ks > 0 ? 1.0 / c.ks : 0.0;
     return c;
 }
 

@@ -27,6 +27,9 @@ struct PairCoefficients {
     double kn = 0.0, ks = 0.0, friction = 0.0, damping_ratio = 0.0;
     double rolling_friction = 0.0;
     double rolling_stiffness = 0.0;   // 0: k_s R_r^2 from the pair's radii
+    // 1/kn and 1/ks (0 for ks = 0): the energy bookkeeping multiplies instead of
+    // dividing three times per contact.
+    double inv_kn = 0.0, inv_ks = 0.0;
 };
 
 // The contact's rolling stiffness for rolling radius rr.

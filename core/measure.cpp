@@ -36,6 +36,22 @@ namespace {
 // The force a contact exerts on its first body: -fn n + fs t, t = perp(n).
 Vec2 force_on_first(const ContactInfo& c) { return (-c.fn) * c.normal + c.fs * perp(c.normal); }
 
+// Centroid of every body by id (a clump's for its id; removed ids unused):
+// one pass, so that a per-contact lookup is an index (a history row measures
+// the stress of ~13k contacts).
+std::vector<Vec2> centroids_by_id(const Scene& scene) {
+    const DiskStore& d = scene.disks();
+    const ClumpStore& c = scene.clumps();
+    std::size_t max_id = 0;
+    for (std::uint32_t id : d.id) max_id = std::max<std::size_t>(max_id, id);
+    for (std::uint32_t id : c.id) max_id = std::max<std::size_t>(max_id, id);
+    std::vector<Vec2> out(max_id + 1);
+    for (std::size_t k = 0; k < d.size(); ++k)
+        if (d.clump[k] == kNoClump) out[d.id[k]] = {d.kin[k].x, d.kin[k].y};
+    for (std::size_t k = 0; k < c.size(); ++k) out[c.id[k]] = c.pos[k];
+    return out;
+}
+
 }  // namespace
 
 StressTensor contact_stress(const Scene& scene, double area) {
@@ -46,10 +62,11 @@ StressTensor contact_stress(const Scene& scene, double area) {
         s.yx -= f.y * arm.x;
         s.yy -= f.y * arm.y;
     };
+    const std::vector<Vec2> centroid = centroids_by_id(scene);
     for (const ContactInfo& c : scene.contacts()) {
         const Vec2 f = force_on_first(c);
-        add(f, c.point - body_centroid(scene, c.body_a));
-        if (c.body_b >= 0) add(-1.0 * f, c.point - body_centroid(scene, std::uint32_t(c.body_b)));
+        add(f, c.point - centroid[c.body_a]);
+        if (c.body_b >= 0) add(-1.0 * f, c.point - centroid[std::size_t(c.body_b)]);
     }
     const double inv = 1.0 / area;
     s.xx *= inv, s.xy *= inv, s.yx *= inv, s.yy *= inv;
