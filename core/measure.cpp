@@ -63,19 +63,17 @@ StressTensor contact_stress(const Scene& scene, double area) {
         s.yy -= f.y * arm.y;
     };
     const std::vector<Vec2> centroid = centroids_by_id(scene);
-    for (const ContactInfo& c : scene.contacts()) {
+    scene.for_each_contact([&](const ContactInfo& c) {
         const Vec2 f = force_on_first(c);
         add(f, c.point - centroid[c.body_a]);
         if (c.body_b >= 0) add(-1.0 * f, c.point - centroid[std::size_t(c.body_b)]);
-    }
+    });
     const double inv = 1.0 / area;
     s.xx *= inv, s.xy *= inv, s.yx *= inv, s.yy *= inv;
     return s;
 }
 
 double unbalanced_force_ratio(const Scene& scene) {
-    const std::vector<ContactInfo> contacts = scene.contacts();
-    if (contacts.empty()) return 0.0;
     // Net force per body id.
     std::size_t max_id = 0;
     for (std::uint32_t id : scene.disks().id) max_id = std::max<std::size_t>(max_id, id);
@@ -96,17 +94,20 @@ double unbalanced_force_ratio(const Scene& scene) {
         if (!c.applied.empty()) net[c.id[k]] = net[c.id[k]] + Vec2{c.applied[k].fx, c.applied[k].fy};
     }
     double contact_sum = 0.0;
-    for (const ContactInfo& info : contacts) {
+    std::size_t contacts = 0;
+    scene.for_each_contact([&](const ContactInfo& info) {
         const Vec2 f = force_on_first(info);
         contact_sum += norm(f);
+        ++contacts;
         net[info.body_a] = net[info.body_a] + f;
         if (info.body_b >= 0) net[std::size_t(info.body_b)] = net[std::size_t(info.body_b)] - f;
-    }
+    });
+    if (contacts == 0) return 0.0;
     double net_sum = 0.0;
     std::size_t bodies = 0;
     for (std::size_t id = 0; id < net.size(); ++id)
         if (is_body[id]) net_sum += norm(net[id]), ++bodies;
-    return (net_sum / double(bodies)) / (contact_sum / double(contacts.size()));
+    return (net_sum / double(bodies)) / (contact_sum / double(contacts));
 }
 
 }  // namespace grainlab

@@ -354,33 +354,7 @@ ContactCounts Scene::contact_counts() const {
 std::vector<ContactInfo> Scene::contacts() const {
     std::vector<ContactInfo> out;
     out.reserve(disk_pairs_.size() + wall_pairs_.size());
-    for (std::size_t k = 0; k < disk_pairs_.size(); ++k) {
-        const DiskPair& p = disk_pairs_.pairs[k];
-        const DiskKin& a = disks_.kin[p.i];
-        const DiskKin& b = disks_.kin[p.j];
-        const Vec2 ca{a.x, a.y}, cb{b.x, b.y};
-        const double d = norm(cb - ca), overlap = a.r + b.r - d;
-        if (overlap <= 0) continue;
-        const Vec2 n = (1.0 / d) * (cb - ca);
-        const double kn = materials_.pair(a.mat, b.mat).kn;
-        out.push_back({disks_.id[p.i], disks_.id[p.j], ca + (a.r - 0.5 * overlap) * n, n, ca, cb, kn * overlap,
-                       disk_pairs_.shear.empty() ? 0.0 : disk_pairs_.shear[k]});
-    }
-    for (std::size_t k = 0; k < wall_pairs_.size(); ++k) {
-        const WallPair& p = wall_pairs_.pairs[k];
-        const DiskKin& a = disks_.kin[p.disk];
-        const Wall& w = walls_[p.wall];
-        const Vec2 ca{a.x, a.y};
-        const Vec2 q = closest_on_segment(w.a, w.b, ca);
-        const double d = norm(q - ca), overlap = a.r - d;
-        if (overlap <= 0 || d <= 0) continue;
-        // As the contact kernel: at a joint of walls, an end-point contact is counted once.
-        if (duplicate_at_joint(walls_, p.wall, q, ca, a.r)) continue;
-        const Vec2 n = (1.0 / d) * (q - ca);
-        const double kn = materials_.pair(a.mat, w.mat).kn;
-        out.push_back({disks_.id[p.disk], -1 - std::int64_t(w.id), ca + (a.r - 0.5 * overlap) * n, n, ca, q,
-                       kn * overlap, wall_pairs_.shear.empty() ? 0.0 : wall_pairs_.shear[k]});
-    }
+    for_each_contact([&out](const ContactInfo& c) { out.push_back(c); });
     return out;
 }
 
