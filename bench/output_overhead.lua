@@ -249,10 +249,19 @@ for _, stat in ipairs{{"median", median}, {"min", minimum}} do
     end
 end
 if results.none and results.all then
-    local base_wall = median(results.none, "wall")
-    local over = 100 * (median(results.all, "wall") - base_wall) / base_wall
-    print(string.format("claim 'VTK every 1%% + HDF5 every %d steps cost <= 5%% of the run': %s (%.2f%%)",
-                        p.history_every, over <= 5 and "holds" or "FAILS", over))
+    -- Judged on the fastest round of each: a shared host's slow spells (runs
+    -- of the same work take 12.5 s or 17 s) only ever add time, so the
+    -- minimum is the estimate of the cost; the medians are printed beside.
+    local function fastest(list)
+        local m = math.huge
+        for _, r in ipairs(list) do m = math.min(m, r.wall) end
+        return m
+    end
+    local over = 100 * (fastest(results.all) - fastest(results.none)) / fastest(results.none)
+    local over_median = 100 * (median(results.all, "wall") - median(results.none, "wall")) / median(results.none, "wall")
+    print(string.format("claim 'VTK every 1%% + HDF5 every %d steps cost <= 5%% of the run': %s "
+                        .. "(%.2f%% fastest against fastest, %.2f%% median against median)",
+                        p.history_every, over <= 5 and "holds" or "FAILS", over, over_median))
 end
 
 -- Cost per output event, from the medians (wall, and CPU time, which a shared
