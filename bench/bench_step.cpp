@@ -67,10 +67,8 @@ void report(benchmark::State& state, const grainlab::Scene& s, std::uint64_t ste
     state.counters["steps_per_rebuild"] = double(steps) / double(std::max<std::uint64_t>(1, t1.rebuilds - t0.rebuilds));
 }
 
-void run(benchmark::State& state, Law law) {
-    const auto count = static_cast<std::size_t>(state.range(0));
-    Packing& p = packing(count, law);
-    grainlab::Scene& s = *p.scene;
+// The timed loop every case shares: batches of 100 steps, then the counters.
+void time_steps(benchmark::State& state, grainlab::Scene& s) {
     const grainlab::StageTimes t0 = s.stage_times();
     std::uint64_t steps = 0;
     for (auto _ : state) {
@@ -78,6 +76,13 @@ void run(benchmark::State& state, Law law) {
         steps += 100;
     }
     report(state, s, steps, t0);
+}
+
+void run(benchmark::State& state, Law law) {
+    const auto count = static_cast<std::size_t>(state.range(0));
+    Packing& p = packing(count, law);
+    grainlab::Scene& s = *p.scene;
+    time_steps(state, s);
 }
 
 // Effect costs on one packing: each variant copies the settled frictional
@@ -95,13 +100,7 @@ void effect(benchmark::State& state, Effect e) {
     if (e == Effect::energy) s.set_track_energy(true);
     if (e == Effect::gravity) s.set_gravity({0.0, -9.81});
     s.step(10);   // the rebuild that the material change asks for, outside the timing
-    const grainlab::StageTimes t0 = s.stage_times();
-    std::uint64_t steps = 0;
-    for (auto _ : state) {
-        s.step(100);
-        steps += 100;
-    }
-    report(state, s, steps, t0);
+    time_steps(state, s);
 }
 
 // Threads: a copy of the frictional packing stepped on 1 or 2 threads (the
@@ -111,13 +110,7 @@ void threads(benchmark::State& state) {
     grainlab::Scene s = *base.scene;
     s.set_threads(static_cast<unsigned>(state.range(0)));
     s.step(10);
-    const grainlab::StageTimes t0 = s.stage_times();
-    std::uint64_t steps = 0;
-    for (auto _ : state) {
-        s.step(100);
-        steps += 100;
-    }
-    report(state, s, steps, t0);
+    time_steps(state, s);
 }
 
 void frictionless(benchmark::State& state) { run(state, Law::frictionless); }

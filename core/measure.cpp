@@ -25,12 +25,6 @@ double coordination_number(const Scene& scene) {
     return double(2 * c.disk_disk + c.disk_wall) / double(n);
 }
 
-Vec2 body_centroid(const Scene& scene, std::uint32_t id) {
-    if (scene.has_clump(id)) return scene.clumps().pos[scene.clump_index(id)];
-    const DiskKin& d = scene.disks().kin[scene.disk_row(id)];
-    return {d.x, d.y};
-}
-
 namespace {
 
 // The force a contact exerts on its first body: -fn n + fs t, t = perp(n).
@@ -39,13 +33,18 @@ Vec2 force_on_first(const ContactInfo& c) { return (-c.fn) * c.normal + c.fs * p
 // Centroid of every body by id (a clump's for its id; removed ids unused):
 // one pass, so that a per-contact lookup is an index (a history row measures
 // the stress of ~13k contacts).
+// One past the largest body id in use (member disks carry their clump's id).
+std::size_t id_bound(const Scene& scene) {
+    std::size_t max_id = 0;
+    for (std::uint32_t id : scene.disks().id) max_id = std::max<std::size_t>(max_id, id);
+    for (std::uint32_t id : scene.clumps().id) max_id = std::max<std::size_t>(max_id, id);
+    return max_id + 1;
+}
+
 std::vector<Vec2> centroids_by_id(const Scene& scene) {
     const DiskStore& d = scene.disks();
     const ClumpStore& c = scene.clumps();
-    std::size_t max_id = 0;
-    for (std::uint32_t id : d.id) max_id = std::max<std::size_t>(max_id, id);
-    for (std::uint32_t id : c.id) max_id = std::max<std::size_t>(max_id, id);
-    std::vector<Vec2> out(max_id + 1);
+    std::vector<Vec2> out(id_bound(scene));
     for (std::size_t k = 0; k < d.size(); ++k)
         if (d.clump[k] == kNoClump) out[d.id[k]] = {d.kin[k].x, d.kin[k].y};
     for (std::size_t k = 0; k < c.size(); ++k) out[c.id[k]] = c.pos[k];
@@ -75,10 +74,8 @@ StressTensor contact_stress(const Scene& scene, double area) {
 
 double unbalanced_force_ratio(const Scene& scene) {
     // Net force per body id.
-    std::size_t max_id = 0;
-    for (std::uint32_t id : scene.disks().id) max_id = std::max<std::size_t>(max_id, id);
-    std::vector<Vec2> net(max_id + 1);
-    std::vector<char> is_body(max_id + 1, 0);
+    std::vector<Vec2> net(id_bound(scene));
+    std::vector<char> is_body(net.size(), 0);
     const Vec2 g = scene.settings().gravity;
     const DiskStore& d = scene.disks();
     for (std::size_t k = 0; k < d.size(); ++k) {

@@ -29,7 +29,4 @@ StressTensor contact_stress(const Scene& scene, double area);
 // a quasi-static packing has a small ratio.
 double unbalanced_force_ratio(const Scene& scene);
 
-// Centroid of a body (a free disk's centre or a clump's centroid) by id.
-Vec2 body_centroid(const Scene& scene, std::uint32_t id);
-
 }  // namespace grainlab
