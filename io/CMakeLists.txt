@@ -20,6 +20,8 @@ if(HDF5_IS_PARALLEL)
 endif()
 
 add_library(grainlab_io STATIC
+  atomic_file.cpp
+  output_claim.cpp
   vtk_series.cpp
   vtk_writer_thread.cpp
   hdf5_history.cpp

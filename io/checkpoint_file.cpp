@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "io/atomic_file.hpp"
 #include "io/hdf5_util.hpp"
 
 namespace grainlab::io {
@@ -92,38 +93,49 @@ herr_t read_blob(hid_t group, const char* name, const H5L_info_t*, void* data) {
     return 0;
 }
 
+// The whole file, built in memory: HDF5 never writes to the disk itself, so a
+// full disk fails in write_file() below, where every handle is already closed
+// (a file HDF5 could not flush stayed open in the library, and its shutdown
+// at exit crashed on it).
+std::vector<char> checkpoint_image(const std::string& path, const Archive& archive) {
+    Id access(check(H5Pcreate(H5P_FILE_ACCESS), path, "create the checkpoint"), H5Pclose);
+    check(H5Pset_fapl_core(access.get(), std::size_t{1} << 20, false), path, "create the checkpoint");
+    Id file(check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), path, "create the checkpoint"),
+            H5Fclose);
+    put_text(file.get(), "format", kFormat, path);
+    {
+        Id state = make_group(file.get(), "state", path);
+        for (const auto& [name, blob] : archive.blobs) {
+            const hsize_t n = blob.size();
+            Id space(check(H5Screate_simple(1, &n, nullptr), path, "write state '" + name + "'"), H5Sclose);
+            Id set(check(H5Dcreate2(state.get(), name.c_str(), H5T_NATIVE_UCHAR, space.get(), H5P_DEFAULT,
+                                    H5P_DEFAULT, H5P_DEFAULT),
+                         path, "write state '" + name + "'"),
+                   H5Dclose);
+            if (n > 0)
+                check(H5Dwrite(set.get(), H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, blob.data()), path,
+                      "write state '" + name + "'");
+        }
+        Id text = make_group(file.get(), "text", path);
+        for (const auto& [name, value] : archive.texts) put_text(text.get(), name, value, path);
+        Id user = make_group(file.get(), "user", path);
+        for (const auto& [name, value] : archive.user_numbers) put_number(user.get(), name, value, path);
+        for (const auto& [name, value] : archive.user_texts) put_text(user.get(), name, value, path);
+    }
+    check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), path, "flush the checkpoint");
+    const ssize_t size = check(H5Fget_file_image(file.get(), nullptr, 0), path, "take the checkpoint's image");
+    std::vector<char> image(static_cast<std::size_t>(size));
+    check(H5Fget_file_image(file.get(), image.data(), image.size()), path, "take the checkpoint's image");
+    if (file.reset() < 0) throw hdf5::hdf5_error(path, "close the checkpoint");
+    return image;
+}
+
 }  // namespace
 
 void write_checkpoint(const std::string& path, const Archive& archive) {
     QuietErrors quiet;
-    const std::string tmp = path + ".tmp";
-    {
-        Id file(check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), tmp, "create the checkpoint"),
-                H5Fclose);
-        put_text(file.get(), "format", kFormat, tmp);
-        Id state = make_group(file.get(), "state", tmp);
-        for (const auto& [name, blob] : archive.blobs) {
-            const hsize_t n = blob.size();
-            Id space(check(H5Screate_simple(1, &n, nullptr), tmp, "write state '" + name + "'"), H5Sclose);
-            Id set(check(H5Dcreate2(state.get(), name.c_str(), H5T_NATIVE_UCHAR, space.get(), H5P_DEFAULT,
-                                    H5P_DEFAULT, H5P_DEFAULT),
-                         tmp, "write state '" + name + "'"),
-                   H5Dclose);
-            if (n > 0)
-                check(H5Dwrite(set.get(), H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, blob.data()), tmp,
-                      "write state '" + name + "'");
-        }
-        Id text = make_group(file.get(), "text", tmp);
-        for (const auto& [name, value] : archive.texts) put_text(text.get(), name, value, tmp);
-        Id user = make_group(file.get(), "user", tmp);
-        for (const auto& [name, value] : archive.user_numbers) put_number(user.get(), name, value, tmp);
-        for (const auto& [name, value] : archive.user_texts) put_text(user.get(), name, value, tmp);
-        check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), tmp, "flush the checkpoint");
-        if (file.reset() < 0) throw hdf5::hdf5_error(tmp, "close the checkpoint");
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) throw std::runtime_error("checkpoint '" + path + "': cannot rename " + tmp + ": " + ec.message());
+    const std::vector<char> image = checkpoint_image(path, archive);
+    write_atomically(path, image.data(), image.size(), "checkpoint");
 }
 
 Archive read_checkpoint(const std::string& path) {

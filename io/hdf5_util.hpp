@@ -69,6 +69,16 @@ inline herr_t collect_description(unsigned, const H5E_error2_t* error, void* cli
     return 0;
 }
 
+// The OS's reason inside a description of HDF5's file driver ("... errno = 28,
+// error message = 'No space left on device', ..."), or the description itself.
+inline std::string os_reason(const std::string& description) {
+    const std::string key = "error message = '";
+    const std::size_t at = description.find(key);
+    if (at == std::string::npos) return description;
+    const std::size_t end = description.find('\'', at + key.size());
+    return description.substr(at + key.size(), end == std::string::npos ? std::string::npos : end - at - key.size());
+}
+
 // The outermost description of the current error stack (what the API call
 // failed to do) and the innermost (why: often the OS reason), then clears
 // the stack. The levels between repeat the same story.
@@ -78,7 +88,7 @@ inline std::string error_stack() {
     H5Eclear2(H5E_DEFAULT);
     if (descriptions.empty()) return "unknown HDF5 error";
     std::string text = descriptions.front();
-    if (descriptions.size() > 1) text += ": " + descriptions.back();
+    if (descriptions.size() > 1) text += ": " + os_reason(descriptions.back());
     for (char& c : text)
         if (c == '\n') c = ' ';
     return text;
@@ -87,6 +97,14 @@ inline std::string error_stack() {
 inline std::runtime_error hdf5_error(const std::string& path, const std::string& action) {
     return std::runtime_error("HDF5 file '" + path + "': cannot " + action + ": " + error_stack());
 }
+
+// HDF5 closes its open files at exit (an atexit handler registered when the
+// library starts). A file whose flush failed (a full disk) cannot be closed:
+// that handler then looped on it, printed "HDF5: infinite loop closing
+// library" and a line of "FL,FL,...", or crashed in H5F__close_cb. Every
+// file grainlab writes is closed explicitly (the scenes' finalizers), so the
+// handler is not registered; this must run before the library's first call.
+inline const bool kNoLibraryShutdownAtExit = (H5dont_atexit(), true);
 
 // HDF5 calls return a negative value on failure.
 template <typename Result>

@@ -1,5 +1,7 @@
 #include "io/vtk_series.hpp"
 
+#include "io/atomic_file.hpp"
+
 #include <array>
 #include <cerrno>
 #include <charconv>
@@ -94,39 +96,8 @@ void validate(const ContactFrame& c) {
     throw std::runtime_error("VtkSeries: " + what + " '" + path.string() + "': " + why);
 }
 
-fs::path temporary_for(const fs::path& path) {
-    fs::path tmp = path;
-    tmp += ".tmp";
-    return tmp;
-}
-
-// rename() within one directory is atomic on POSIX: readers see either the
-// old file or the complete new one.
-void move_into_place(const fs::path& tmp, const fs::path& path) {
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) {
-        const std::string why = ec.message();   // before the clean-up reuses ec
-        fs::remove(tmp, ec);
-        fail("cannot rename a temporary file onto", path, why);
-    }
-}
-
 void write_text_atomically(const fs::path& path, const std::string& text) {
-    const fs::path tmp = temporary_for(path);
-    std::FILE* file = std::fopen(tmp.c_str(), "wb");
-    if (!file) fail("cannot write", path, std::strerror(errno));
-    const bool written = std::fwrite(text.data(), 1, text.size(), file) == text.size();
-    const int write_errno = errno;
-    // fclose flushes the stdio buffer, so a full disk may only show up here.
-    const bool closed = std::fclose(file) == 0;
-    const int close_errno = errno;
-    if (!written || !closed) {
-        std::error_code ignored;
-        fs::remove(tmp, ignored);
-        fail("cannot write", path, std::strerror(written ? close_errno : write_errno));
-    }
-    move_into_place(tmp, path);
+    write_atomically(path.string(), text.data(), text.size(), "VtkSeries");
 }
 
 // ---- PVD text -----------------------------------------------------------

@@ -133,7 +133,10 @@ void set_cli_params(lua_State* L, const std::map<std::string, std::string>& para
     lua_rawsetp(L, LUA_REGISTRYINDEX, &kCliKey);
 }
 
-void check_cli_params_used(lua_State* L) {
+namespace {
+
+// key=value arguments were given and grainlab.params has not taken them yet.
+bool cli_params_pending(lua_State* L) {
     lua_rawgetp(L, LUA_REGISTRYINDEX, &kCliKey);
     lua_pushnil(L);
     const bool any = lua_istable(L, -2) && lua_next(L, -2) != 0;
@@ -142,9 +145,21 @@ void check_cli_params_used(lua_State* L) {
     lua_rawgetp(L, LUA_REGISTRYINDEX, &kCliUsedKey);
     const bool used = lua_toboolean(L, -1);
     lua_pop(L, 1);
-    if (any && !used)
+    return any && !used;
+}
+
+}  // namespace
+
+void check_cli_params_used(lua_State* L) {
+    if (cli_params_pending(L))
         raise(L, "command line: key=value arguments were given, but the script declares no parameters "
                  "(use grainlab.params{...})");
+}
+
+void check_cli_params_declared(lua_State* L, const char* where) {
+    if (cli_params_pending(L))
+        raise(L, std::string(where) + ": key=value arguments were given, but the script declares no parameters "
+                 "before its first scene (use grainlab.params{...} first)");
 }
 
 void make_globals_strict(lua_State* L) {

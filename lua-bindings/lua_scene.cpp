@@ -7,9 +7,11 @@
 #include "core/archive.hpp"
 #include "core/error.hpp"
 #include "io/checkpoint_file.hpp"
+#include "io/output_claim.hpp"
 #include "core/fill.hpp"
 #include "core/measure.hpp"
 #include "core/state_hash.hpp"
+#include "lua-bindings/lua_module.hpp"
 #include "lua-bindings/lua_types.hpp"
 #include "lua-bindings/lua_util.hpp"
 #include "lua-bindings/observers.hpp"
@@ -52,6 +54,27 @@ void read_material(Options& o, Material& m) {
 namespace {
 
 Session& self(lua_State* L, const char* where) { return check_session(L, 1, where); }
+
+// A body id: an integer in [0, 2^32 - 1]. A float such as 2^53 or an id
+// past 32 bits must not wrap onto another body.
+std::uint32_t body_id_arg(lua_State* L, int index, const char* where) {
+    int integral = 0;
+    const lua_Integer id = lua_tointegerx(L, index, &integral);
+    if (!integral || id < 0 || id > lua_Integer(UINT32_MAX)) {
+        std::string shown = luaL_typename(L, index);
+        if (lua_isinteger(L, index)) {
+            shown = std::to_string(lua_tointeger(L, index));
+        } else if (lua_type(L, index) == LUA_TNUMBER) {
+            char buf[32];   // every digit: 2^53 must not read as 9.007e+15
+            std::snprintf(buf, sizeof buf, "%.17g", lua_tonumber(L, index));
+            shown = buf;
+        } else if (lua_type(L, index) == LUA_TSTRING) {
+            shown = std::string("'") + lua_tostring(L, index) + "'";
+        }
+        raise(L, std::string(where) + ": id must be an integer in [0, 4294967295], got " + shown);
+    }
+    return static_cast<std::uint32_t>(id);
+}
 
 // For destructors that release registry references: the caller's thread may
 // be a coroutine, collected before the scene; the main thread lives as long as
@@ -316,6 +339,15 @@ int scene_checkpoint(lua_State* L) {
             lua_pop(L, 1);
         }
     }
+    // A history or a VTK series of this run must not be replaced by a
+    // checkpoint; the autosave's file may (it holds one). Any other file is
+    // locked against other processes while it is written.
+    const std::string owner = io::claimed_by(file);
+    io::OutputClaim claim;
+    if (owner.empty())
+        claim = io::OutputClaim(file, "checkpoint");
+    else if (owner != "autosave file")
+        raise(L, "scene:checkpoint: '" + file + "' is the " + owner + " of this run");
     io::write_checkpoint(file, a);
     return 0;
 }
@@ -589,15 +621,13 @@ int scene_history(lua_State* L) {
 
 int scene_body(lua_State* L) {
     Session& s = self(L, "scene:body");
-    const lua_Integer id = luaL_checkinteger(L, 2);
-    if (id >= 0 && s.scene.has_clump(std::uint32_t(id))) {
-        push_handle(L, 1, kClumpType, std::uint32_t(id));
+    const std::uint32_t id = body_id_arg(L, 2, "scene:body");
+    if (s.scene.has_clump(id)) {
+        push_handle(L, 1, kClumpType, id);
         return 1;
     }
-    if (id < 0 || !s.scene.has_disk(std::uint32_t(id))) {
-        (void)s.scene.disk_row(std::uint32_t(id < 0 ? ~0u : id));   // raises with the reason
-    }
-    push_handle(L, 1, kDiskType, std::uint32_t(id));
+    if (!s.scene.has_disk(id)) (void)s.scene.disk_row(id);   // raises with the reason
+    push_handle(L, 1, kDiskType, id);
     return 1;
 }
 
@@ -719,6 +749,7 @@ int scene_close(lua_State* L) {
     observe_now(L, s, true);
     for (auto& o : s.observers) o->close();
     s.observers.clear();
+    s.closed = true;
     return 0;
 }
 
@@ -729,6 +760,7 @@ int scene_close(lua_State* L) {
 // protocol values stored with it.
 int restore_scene(lua_State* L) {
     const std::string file = luaL_checkstring(L, 1);
+    check_cli_params_declared(L, "grainlab.restore");
     const Archive a = io::read_checkpoint(file);
     std::unique_ptr<Scene> scene = load_scene(a);
     auto* box = static_cast<SceneBox*>(lua_newuserdatauv(L, sizeof(SceneBox), 0));
@@ -749,6 +781,7 @@ int restore_scene(lua_State* L) {
 }
 
 int new_scene(lua_State* L) {
+    check_cli_params_declared(L, "grainlab.scene");
     const SceneSettings settings = settings_from(L, 1, "grainlab.scene");
     auto* box = static_cast<SceneBox*>(lua_newuserdatauv(L, sizeof(SceneBox), 0));
     box->session = nullptr;

@@ -17,6 +17,7 @@ Options::Options(lua_State* L, int index, std::string where)
 }
 
 bool Options::has(const char* key) {
+    asked_.insert(key);
     lua_getfield(L_, index_, key);
     const bool present = !lua_isnil(L_, -1);
     lua_pop(L_, 1);
@@ -28,7 +29,19 @@ int Options::push(const char* key) {
     return lua_getfield(L_, index_, key);
 }
 
-void Options::missing(const char* key) { raise(L_, where_ + ": missing required option '" + key + "'"); }
+// A misspelt key (radisu = 1e-3) is why a required one is missing: name the
+// keys given that no option has read so far.
+void Options::missing(const char* key) {
+    std::string unread;
+    lua_pushnil(L_);
+    while (lua_next(L_, index_) != 0) {
+        lua_pop(L_, 1);
+        if (lua_type(L_, -1) == LUA_TSTRING && read_.count(lua_tostring(L_, -1)) == 0)
+            unread += (unread.empty() ? "" : ", ") + std::string("'") + lua_tostring(L_, -1) + "'";
+    }
+    raise(L_, where_ + ": missing required option '" + key + "'" +
+                  (unread.empty() ? std::string() : " (keys given that no option read: " + unread + ")"));
+}
 
 void Options::wrong_type(const char* key, const char* expected) {
     const std::string got = luaL_typename(L_, -1);
@@ -112,8 +125,10 @@ void Options::done() {
         lua_pop(L_, 1);
         std::string key = lua_type(L_, -1) == LUA_TSTRING ? lua_tostring(L_, -1) : std::string();
         if (key.empty() || read_.count(key) == 0) {
+            std::set<std::string> all = read_;
+            all.insert(asked_.begin(), asked_.end());
             std::ostringstream known;
-            for (const auto& k : read_) known << (known.tellp() > 0 ? ", " : "") << k;
+            for (const auto& k : all) known << (known.tellp() > 0 ? ", " : "") << k;
             if (key.empty()) key = std::string("[") + luaL_typename(L_, -1) + " key]";
             lua_pop(L_, 1);
             raise(L_, where_ + ": unknown option '" + key + "' (known: " + known.str() + ")");

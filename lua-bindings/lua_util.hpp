@@ -70,6 +70,7 @@ private:
     int index_;
     std::string where_;
     std::set<std::string> read_;
+    std::set<std::string> asked_;   // keys looked for with has(): known, even if absent
 };
 
 // {x, y} or {x = .., y = ..} at `index` as a Vec2; `what` names it in errors.

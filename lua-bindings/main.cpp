@@ -4,6 +4,7 @@
 #include <malloc.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -34,6 +35,29 @@ int traceback(lua_State* L) {
 }
 
 int open_grainlab(lua_State* L) { return grainlab::lua::open_module(L); }
+
+// os.exit(code [, close]): Lua's own closes the state only when asked to, and
+// exit() without that lost every buffered output (history rows, the frames
+// still in the VTK writer thread, whose VTK objects exit's static destructors
+// then freed under it). This one always closes the state first, so every
+// scene's finalizer flushes and closes its outputs; the stack frames below
+// are never returned to.
+int exit_closing(lua_State* L) {
+    int status = EXIT_SUCCESS;
+    if (lua_isboolean(L, 1))
+        status = lua_toboolean(L, 1) ? EXIT_SUCCESS : EXIT_FAILURE;
+    else
+        status = static_cast<int>(luaL_optinteger(L, 1, EXIT_SUCCESS));
+    lua_close(L);
+    std::exit(status);
+}
+
+void replace_os_exit(lua_State* L) {
+    lua_getglobal(L, "os");
+    lua_pushcfunction(L, exit_closing);
+    lua_setfield(L, -2, "exit");
+    lua_pop(L, 1);
+}
 
 void add_to_path(lua_State* L, const std::string& dirs) {
     lua_getglobal(L, "package");
@@ -95,6 +119,7 @@ int main(int argc, char** argv) {
         return 1;
     }
     luaL_openlibs(L);
+    replace_os_exit(L);
     luaL_requiref(L, "grainlab", open_grainlab, 1);
     lua_pop(L, 1);
     const std::string script_dir = std::filesystem::path(script).parent_path().string();

@@ -1,5 +1,7 @@
 #include "lua-bindings/observers.hpp"
 
+#include <cmath>
+
 #include "core/archive.hpp"
 #include "core/error.hpp"
 #include "io/checkpoint_file.hpp"
@@ -13,7 +15,17 @@ void CheckpointObserver::observe(lua_State*, Session& s) { io::write_checkpoint(
 
 VtkObserver::VtkObserver(std::uint64_t every, const std::string& dir, const std::string& name,
                          io::VtkCompression compression)
-    : Observer(every), series_(dir, name, compression) {}
+    : Observer(every), claim_(dir + "/" + name + ".pvd", "VTK series"), series_(dir, name, compression) {}
+
+void VtkObserver::close() {
+    try {
+        series_.finish();
+    } catch (...) {
+        claim_.release();
+        throw;
+    }
+    claim_.release();
+}
 
 void VtkObserver::observe(lua_State*, Session& s) {
     io::ClumpFrame clumps = clump_frame(s.scene);
@@ -69,7 +81,7 @@ std::vector<std::string> HistoryObserver::names(const std::vector<HistoryColumn>
 
 HistoryObserver::HistoryObserver(lua_State* L, std::uint64_t every, const std::string& path,
                                  std::vector<HistoryColumn> columns, const Scene&)
-    : Observer(every), columns_(std::move(columns)), file_(path, names(columns_)), L_(L) {}
+    : Observer(every), columns_(std::move(columns)), claim_(path, "history file"), file_(path, names(columns_)), L_(L) {}
 
 HistoryObserver::~HistoryObserver() {
     if (L_)
@@ -77,7 +89,15 @@ HistoryObserver::~HistoryObserver() {
             if (c.lua_ref != LUA_NOREF) luaL_unref(L_, LUA_REGISTRYINDEX, c.lua_ref);
 }
 
-void HistoryObserver::close() { file_.close(); }
+void HistoryObserver::close() {
+    try {
+        file_.close();
+    } catch (...) {
+        claim_.release();
+        throw;
+    }
+    claim_.release();
+}
 
 void HistoryObserver::observe(lua_State* L, Session& s) {
     const ContactCounts counts = contact_counts(s.scene);
@@ -93,8 +113,13 @@ void HistoryObserver::observe(lua_State* L, Session& s) {
         if (!lua_isnumber(L, -1))
             raise(L, "history column '" + c.name + "': the function must return a number, got " +
                          luaL_typename(L, -1));
-        row_.push_back(lua_tonumber(L, -1));
+        const double v = lua_tonumber(L, -1);
         lua_pop(L, 1);
+        // A NaN in a history is found only when it is plotted, far from its cause.
+        if (std::isnan(v))
+            raise(L, "history column '" + c.name + "': the function returned NaN at step " +
+                         std::to_string(s.scene.steps()));
+        row_.push_back(v);
     }
     file_.append(row_);
 }

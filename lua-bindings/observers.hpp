@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "io/hdf5_history.hpp"
+#include "io/output_claim.hpp"
 #include "io/vtk_series.hpp"
 #include "io/vtk_writer_thread.hpp"
 #include "lua-bindings/session.hpp"
@@ -19,9 +20,10 @@ public:
                 io::VtkCompression compression);
     // Takes the snapshots; a background thread writes them (io/vtk_writer_thread.hpp).
     void observe(lua_State* L, Session& s) override;
-    void close() override { series_.finish(); }
+    void close() override;
 
 private:
+    io::OutputClaim claim_;   // before series_: a clash is refused before anything is written
     io::VtkWriterThread series_;
 };
 
@@ -34,11 +36,14 @@ struct RowContext {
 // Writes a checkpoint every `every` steps, and on an interrupt.
 class CheckpointObserver : public Observer {
 public:
-    CheckpointObserver(std::uint64_t every, std::string path) : Observer(every), path_(std::move(path)) {}
+    CheckpointObserver(std::uint64_t every, std::string path)
+        : Observer(every), path_(std::move(path)), claim_(path_, "autosave file") {}
     void observe(lua_State* L, Session& s) override;
+    void close() override { claim_.release(); }
 
 private:
     std::string path_;
+    io::OutputClaim claim_;
 };
 
 // A column is either built in (a getter on the scene) or a Lua function
@@ -64,6 +69,7 @@ private:
     static std::vector<std::string> names(const std::vector<HistoryColumn>& columns);
     std::vector<HistoryColumn> columns_;
     std::vector<double> row_;
+    io::OutputClaim claim_;   // before file_: a clash is refused before the file is truncated
     io::Hdf5History file_;
     lua_State* L_ = nullptr;
 };

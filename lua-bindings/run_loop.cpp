@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 
 #include "core/error.hpp"
 #include "lua-bindings/lua_util.hpp"
@@ -30,6 +31,22 @@ struct RunningFlag {
     ~RunningFlag() { s_.running = false; }
     Session& s_;
 };
+
+// A fixed step above the rigorous bound (2 / omega_max, core/time_step.hpp) is
+// allowed, but it usually ends many steps later in "left the domain", far
+// from its cause: said once per value of the step, when it is first used.
+void check_fixed_step(Session& s) {
+    const double dt = s.scene.settings().dt;
+    if (dt <= 0 || dt == s.dt_checked) return;
+    s.dt_checked = dt;
+    const StepBound bound = s.scene.step_bound();
+    if (dt > bound.critical_dt)
+        std::fprintf(stderr,
+                     "grainlab: warning: step %llu: the fixed dt = %g s is %.3g times the rigorous stability "
+                     "bound %g s (body %u limits it); the run may blow up (dt = 0 chooses the step)\n",
+                     static_cast<unsigned long long>(s.scene.steps()), dt, dt / bound.critical_dt,
+                     bound.critical_dt, bound.limiting_body);
+}
 
 }  // namespace
 
@@ -61,7 +78,9 @@ void observe_now(lua_State* L, Session& s, bool force) {
 
 std::uint64_t run(lua_State* L, Session& s, const RunRequest& request) {
     if (s.running || s.observing) raise(L, "scene:run: the scene is already running (called from a callback?)");
+    if (s.closed) raise(L, "scene:run: the scene was closed (scene:close() ended its outputs); it cannot step on");
     RunningFlag flag(s);
+    check_fixed_step(s);
     Scene& scene = s.scene;
     const std::uint64_t first = scene.steps();
     const std::uint64_t end = request.steps ? first + request.steps : ~std::uint64_t{0};

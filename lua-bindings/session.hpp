@@ -49,6 +49,9 @@ struct Session {
     // closing or re-running observers from there would change the vector the
     // loop walks (or destroy the observer being called), so it is refused.
     bool observing = false;
+    // After scene:close() the outputs are gone: stepping on would record nothing.
+    bool closed = false;
+    double dt_checked = 0.0;   // the fixed step last compared with the stability bound
     lua_State* L = nullptr;
 };
 

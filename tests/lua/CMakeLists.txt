@@ -16,16 +16,17 @@ add_test(NAME lua_biaxial_small COMMAND grainlab ${lua_dir}/biaxial_small.lua ex
          out=${CMAKE_CURRENT_BINARY_DIR}/biaxial-small WORKING_DIRECTORY ${lua_dir})
 
 # Runs of grainlab whose exit status and output are checked by expect.lua.
+# Further arguments (absent=PATTERN, lines=N) go to expect.lua as they are.
 function(expect name script args status pattern)
   add_test(NAME lua_${name} COMMAND grainlab ${lua_dir}/expect.lua exe=${exe} script=${lua_dir}/${script}
-           "args=${args}" status=${status} "pattern=${pattern}")
+           "args=${args}" status=${status} "pattern=${pattern}" ${ARGN})
 endfunction()
 expect(error_location error_location.lua "" fail "error_location%.lua:3: disk: radius must be > 0, got %-1")
 expect(error_traceback error_location.lua "" fail "stack traceback")
 expect(params_override params.lua "count=25 want_count=25 name=b want_name=b" ok "params: ok")
 expect(params_unknown params.lua "cout=25" fail "unknown parameter 'cout'")
 expect(params_type params.lua "count=many" fail "parameter count must be a number")
-expect(params_undeclared no_params.lua "x=1" fail "declares no parameters")
+expect(params_undeclared no_params.lua "x=1" 1 "grainlab.scene: key=value arguments were given" "absent=went on past")
 expect(missing_script no_such_file.lua "" fail "cannot open")
 add_test(NAME lua_checkpoint COMMAND grainlab ${lua_dir}/checkpoint.lua dir=${CMAKE_CURRENT_BINARY_DIR}
          WORKING_DIRECTORY ${lua_dir})
@@ -38,3 +39,29 @@ if(GRAINLAB_NATIVE AND NOT GRAINLAB_SANITIZE)
   add_test(NAME lua_reference_hash COMMAND grainlab ${lua_dir}/reference_hash.lua WORKING_DIRECTORY ${lua_dir})
 endif()
 add_test(NAME lua_interrupt COMMAND grainlab ${lua_dir}/interrupt.lua exe=${exe} dir=${CMAKE_CURRENT_BINARY_DIR})
+
+# Outputs on a full disk (a link to /dev/full): the error, the previous
+# checkpoint kept, no temporary file, no crash or noise from HDF5 at exit.
+set(full_dir ${CMAKE_CURRENT_BINARY_DIR}/disk-full)
+file(MAKE_DIRECTORY ${full_dir})
+expect(disk_full_checkpoint disk_full.lua "mode=checkpoint dir=${full_dir}" 0 "disk_full checkpoint: ok"
+       "absent=HDF5: infinite loop")
+expect(disk_full_autosave disk_full.lua "mode=autosave dir=${full_dir}" 1
+       "disk_full%.lua:47: checkpoint: cannot write '[^']*disk%-full%-autosave%.h5': No space left on device"
+       "absent=HDF5: infinite loop")
+expect(disk_full_history disk_full.lua "mode=history dir=${full_dir}" 1
+       "HDF5 file '[^']*disk%-full%-history%.h5': cannot create the file: unable to create file: No space left on device"
+       "absent=FL,FL")
+set_tests_properties(lua_disk_full_checkpoint lua_disk_full_autosave lua_disk_full_history PROPERTIES
+                     SKIP_REGULAR_EXPRESSION "skipped, this system has no /dev/full")
+# However a script ends, its outputs are complete and the exit code is the one asked for.
+add_test(NAME lua_exit_paths COMMAND grainlab ${lua_dir}/exit_paths.lua exe=${exe}
+         dir=${CMAKE_CURRENT_BINARY_DIR}/exit-paths)
+# Outputs that clash within a run (refused at declaration) or across processes (a lock).
+add_test(NAME lua_output_clash COMMAND grainlab ${lua_dir}/output_clash.lua exe=${exe}
+         dir=${CMAKE_CURRENT_BINARY_DIR}/output-clash WORKING_DIRECTORY ${lua_dir})
+add_test(NAME lua_input_words COMMAND grainlab ${lua_dir}/input_words.lua dir=${CMAKE_CURRENT_BINARY_DIR}
+         WORKING_DIRECTORY ${lua_dir})
+expect(dt_warning_above dt_warning.lua "dt=1" fail
+       "warning: step 0: the fixed dt = 1 s is [0-9.e+]+ times the rigorous stability bound")
+expect(dt_warning_below dt_warning.lua "dt=1e-6" 0 "dt_warning: stepped" "absent=grainlab: warning")
