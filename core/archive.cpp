@@ -179,7 +179,9 @@ struct SceneArchiver {
             array(p + "wall_index", v.wall_index);
             optional(p + "span_index", v.span_index);
             value(p + "stress", v.stress);
+            array(p + "wall_stress", v.wall_stress);
             value(p + "steps_within", v.steps_within);
+            value(p + "max_error", v.max_error);
             value(p + "enabled", v.enabled);
         }
         // Candidate pairs with their contact state.

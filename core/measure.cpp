@@ -1,6 +1,7 @@
 #include "core/measure.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace grainlab {
 
@@ -105,6 +106,34 @@ double unbalanced_force_ratio(const Scene& scene) {
     for (std::size_t id = 0; id < net.size(); ++id)
         if (is_body[id]) net_sum += norm(net[id]), ++bodies;
     return (net_sum / double(bodies)) / (contact_sum / double(contacts));
+}
+
+double contact_elastic_energy(const Scene& scene) {
+    double e = 0.0;
+    scene.for_each_contact([&](const ContactInfo& c) {
+        e += 0.5 * c.fn * c.fn / c.kn;
+        if (c.ks > 0) e += 0.5 * c.fs * c.fs / c.ks;
+    });
+    return e;
+}
+
+OverlapStats disk_overlaps(const Scene& scene) {
+    OverlapStats o;
+    const DiskPairs& pairs = scene.disk_pairs();
+    const DiskStore& disks = scene.disks();
+    double sum = 0.0;
+    for (const DiskPair& p : pairs.pairs) {
+        const DiskKin& a = disks.kin[p.i];
+        const DiskKin& b = disks.kin[p.j];
+        const double d = std::hypot(b.x - a.x, b.y - a.y), overlap = a.r + b.r - d;
+        if (overlap <= 0) continue;
+        const double relative = overlap / std::min(a.r, b.r);
+        o.max = std::max(o.max, relative);
+        sum += relative;
+        ++o.contacts;
+    }
+    o.mean = o.contacts > 0 ? sum / double(o.contacts) : 0.0;
+    return o;
 }
 
 }  // namespace grainlab

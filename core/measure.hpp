@@ -29,4 +29,17 @@ StressTensor contact_stress(const Scene& scene, double area);
 // a quasi-static packing has a small ratio.
 double unbalanced_force_ratio(const Scene& scene);
 
+// Elastic energy stored in the contacts' normal and shear springs,
+// sum F_n^2 / (2 k_n) + F_s^2 / (2 k_s) (rolling springs not included): the
+// scale a quiescence test compares the kinetic energy with.
+double contact_elastic_energy(const Scene& scene);
+
+// Disk-disk overlaps (clump members included) relative to the smaller
+// radius of the pair: how far a packing is from rigid grains.
+struct OverlapStats {
+    double max = 0.0, mean = 0.0;
+    std::size_t contacts = 0;
+};
+OverlapStats disk_overlaps(const Scene& scene);
+
 }  // namespace grainlab

@@ -87,12 +87,7 @@ void Scene::remove_disk(std::uint32_t id) {
 }
 
 std::uint32_t Scene::add_servo(const ServoDef& def) {
-    const char* where = "servo";
-    require(!def.walls.empty(), where, "walls", "at least one wall", 0);
-    require(std::isfinite(def.target), where, "stress", "finite", def.target);
-    require(def.alpha > 0 && def.alpha < 2, where, "alpha", "in (0, 2) (alpha >= 2 diverges)", def.alpha);
-    require(def.max_speed > 0 && std::isfinite(def.max_speed), where, "max_speed", "> 0", def.max_speed);
-    require(def.tolerance > 0, where, "tolerance", "> 0", def.tolerance);
+    validate(def, "servo");
     Servo s;
     s.def = def;
     for (std::uint32_t id : def.walls) s.wall_index.push_back(wall_index(id));
@@ -104,6 +99,38 @@ std::uint32_t Scene::add_servo(const ServoDef& def) {
 Servo& Scene::servo(std::uint32_t index) {
     require(index < servos_.size(), "servo", "index", "an existing servo", index);
     return servos_[index];
+}
+
+void Scene::change_servo(std::uint32_t index, const ServoChange& change) {
+    Servo& s = servo(index);
+    ServoDef d = s.def;
+    if (change.target) d.target = *change.target;
+    if (change.alpha) d.alpha = *change.alpha;
+    if (change.max_speed) d.max_speed = *change.max_speed;
+    if (change.tolerance) d.tolerance = *change.tolerance;
+    if (change.hold) d.hold = *change.hold;
+    validate(d, "servo:set");
+    s.def = d;
+    if (change.enabled) s.enabled = *change.enabled;
+    // A new target or law: convergence must be shown again from here.
+    s.steps_within = 0;
+    s.max_error = 0.0;
+}
+
+void Scene::set_time_step(double dt, double safety) {
+    SceneSettings s = settings_;
+    s.dt = dt;
+    s.dt_safety = safety;
+    validate(s, "scene:set");
+    settings_.dt = dt;
+    settings_.dt_safety = safety;
+    if (dt > 0) {
+        dt_ = dt;
+    } else {
+        // Back to automatic: the next step's rebuild computes the bound
+        // (and shrinks the step at once if the fixed one was above it).
+        dirty_ = true;
+    }
 }
 
 double Scene::solid_area() const {

@@ -78,6 +78,7 @@ struct ContactInfo {
     Vec2 point, normal;          // normal from a to b
     Vec2 from, to;               // centre of a; centre of b or the point on the wall
     double fn, fs;               // elastic normal force (>= 0), shear force
+    double kn, ks;               // the pair's (series) stiffnesses
 };
 
 struct ContactCounts {
@@ -103,6 +104,8 @@ public:
     void remove_disk(std::uint32_t id);
     std::uint32_t add_servo(const ServoDef& def);   // an index
     Servo& servo(std::uint32_t index);
+    // Change a servo's target or law; resets its convergence count.
+    void change_servo(std::uint32_t index, const ServoChange& change);
     const std::vector<Servo>& servos() const { return servos_; }
     // Sum of the areas of all bodies (a clump's is its union's): the solid area for porosity.
     double solid_area() const;
@@ -147,6 +150,9 @@ public:
     void set_local_damping(double alpha);
     void set_track_energy(bool on);
     void set_threads(unsigned threads);   // 1 or 2
+    // dt > 0: fixed step from the next step on; 0: automatic (safety x bound),
+    // computed at the next step.
+    void set_time_step(double dt, double safety);
 
     // --- derived quantities ---
     std::vector<ContactInfo> contacts() const;
@@ -236,9 +242,9 @@ void Scene::for_each_contact(Visit&& visit) const {
         const double d = norm(cb - ca), overlap = a.r + b.r - d;
         if (overlap <= 0) continue;
         const Vec2 n = (1.0 / d) * (cb - ca);
-        const double kn = materials_.pair(a.mat, b.mat).kn;
-        visit(ContactInfo{disks_.id[p.i], disks_.id[p.j], ca + (a.r - 0.5 * overlap) * n, n, ca, cb, kn * overlap,
-                          disk_pairs_.shear.empty() ? 0.0 : disk_pairs_.shear[k]});
+        const auto& pm = materials_.pair(a.mat, b.mat);
+        visit(ContactInfo{disks_.id[p.i], disks_.id[p.j], ca + (a.r - 0.5 * overlap) * n, n, ca, cb, pm.kn * overlap,
+                          disk_pairs_.shear.empty() ? 0.0 : disk_pairs_.shear[k], pm.kn, pm.ks});
     }
     for (std::size_t k = 0; k < wall_pairs_.size(); ++k) {
         const WallPair& p = wall_pairs_.pairs[k];
@@ -251,9 +257,9 @@ void Scene::for_each_contact(Visit&& visit) const {
         // As the contact kernel: at a joint of walls, an end-point contact is counted once.
         if (duplicate_at_joint(walls_, p.wall, q, ca, a.r)) continue;
         const Vec2 n = (1.0 / d) * (q - ca);
-        const double kn = materials_.pair(a.mat, w.mat).kn;
+        const auto& pm = materials_.pair(a.mat, w.mat);
         visit(ContactInfo{disks_.id[p.disk], -1 - std::int64_t(w.id), ca + (a.r - 0.5 * overlap) * n, n, ca, q,
-                          kn * overlap, wall_pairs_.shear.empty() ? 0.0 : wall_pairs_.shear[k]});
+                          pm.kn * overlap, wall_pairs_.shear.empty() ? 0.0 : wall_pairs_.shear[k], pm.kn, pm.ks});
     }
 }
 

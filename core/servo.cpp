@@ -3,7 +3,24 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.hpp"
+
 namespace grainlab {
+
+void validate(const ServoDef& def, const char* where) {
+    require(!def.walls.empty(), where, "walls", "at least one wall", 0);
+    require(std::isfinite(def.target), where, "stress", "finite", def.target);
+    require(def.alpha > 0 && def.alpha < 2, where, "alpha", "in (0, 2) (alpha >= 2 diverges)", def.alpha);
+    require(def.max_speed > 0 && std::isfinite(def.max_speed), where, "max_speed", "> 0", def.max_speed);
+    require(def.tolerance > 0 && std::isfinite(def.tolerance), where, "tolerance", "> 0", def.tolerance);
+    require(def.hold > 0, where, "hold", "> 0", def.hold);
+}
+
+double Servo::max_wall_error() const {
+    double e = 0.0;
+    for (double s : wall_stress) e = std::max(e, std::fabs(relative(s)));
+    return wall_stress.empty() ? std::fabs(error()) : e;
+}
 
 double loaded_length(const Servo& s, const std::vector<Wall>& walls, std::size_t w) {
     if (!s.span_index) return walls[w].length();
@@ -18,13 +35,18 @@ double loaded_length(const Servo& s, const std::vector<Wall>& walls, std::size_t
 void apply_servos(std::vector<Servo>& servos, std::vector<Wall>& walls, double dt) {
     for (Servo& s : servos) {
         double sum = 0.0;
-        for (std::size_t w : s.wall_index) {
+        bool within = true;
+        s.wall_stress.resize(s.wall_index.size());
+        for (std::size_t k = 0; k < s.wall_index.size(); ++k) {
+            const std::size_t w = s.wall_index[k];
             Wall& wall = walls[w];
             const Vec2 n_in = wall.inward_normal();
             const double area = loaded_length(s, walls, w);
             // The bodies push the wall outwards: its load along -n_in is the compression.
             const double stress = -dot(wall.force, n_in) / area;
             sum += stress;
+            s.wall_stress[k] = stress;
+            within = within && std::fabs(s.relative(stress)) < s.def.tolerance;
             if (!s.enabled) continue;
             double speed;
             if (wall.contact_stiffness > 0)
@@ -36,7 +58,7 @@ void apply_servos(std::vector<Servo>& servos, std::vector<Wall>& walls, double d
             wall.velocity = tangential + speed * n_in;
         }
         s.stress = sum / double(s.wall_index.size());
-        const bool within = std::fabs(s.error()) < s.def.tolerance;
+        s.max_error = std::max(s.max_error, std::fabs(s.error()));
         s.steps_within = within ? s.steps_within + 1 : 0;
     }
 }

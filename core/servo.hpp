@@ -5,7 +5,9 @@
 // K_c the sum of the normal stiffnesses of the wall's contacts: the stress
 // error then shrinks by (1 - alpha) per step (alpha < 1: no overshoot;
 // alpha >= 2 diverges). The speed is capped; a wall without contacts moves in
-// at the cap. The wall's tangential velocity is left as it is.
+// at the cap. The wall's tangential velocity is left as it is. Convergence is
+// per wall: every wall's stress within the tolerance for `hold` consecutive
+// steps (the mean of two walls can sit on target while each is off).
 #pragma once
 
 #include <cstdint>
@@ -28,16 +30,32 @@ struct ServoDef {
     std::uint64_t hold = 100;           // steps the error must stay below tolerance
 };
 
+// What a script may change on a servo between runs (Scene::change_servo);
+// unset fields keep their value.
+struct ServoChange {
+    std::optional<double> target, alpha, max_speed, tolerance;
+    std::optional<std::uint64_t> hold;
+    std::optional<bool> enabled;
+};
+
 struct Servo {
     ServoDef def;
     std::vector<std::size_t> wall_index;          // into the scene's walls
     std::optional<std::pair<std::size_t, std::size_t>> span_index;
     double stress = 0.0;                           // measured, mean over the walls, last step
+    std::vector<double> wall_stress;               // measured per wall, last step
     bool enabled = true;                           // off: measures, leaves the walls' velocities
-    std::uint64_t steps_within = 0;                // consecutive steps within tolerance
+    std::uint64_t steps_within = 0;                // consecutive steps with every wall within tolerance
+    double max_error = 0.0;                        // largest |error()| since the last change
     bool converged() const { return steps_within >= def.hold; }
-    double error() const { return def.target != 0 ? (stress - def.target) / def.target : stress; }
+    double relative(double sigma) const { return def.target != 0 ? (sigma - def.target) / def.target : sigma; }
+    double error() const { return relative(stress); }
+    // The largest relative error over the walls (what convergence tests).
+    double max_wall_error() const;
 };
+
+// Check a servo's settings; throws InputError naming the field.
+void validate(const ServoDef& def, const char* where);
 
 // Loaded length of wall w for a servo: the span between two walls measured
 // along w, or w's length.

@@ -9,6 +9,7 @@
 -- attributes) and biaxial.png (q and eps_v against eps_1).
 local sample = require("grainlab.sample")
 local biaxial = require("grainlab.biaxial")
+local measure = require("grainlab.measure")
 
 local p = grainlab.params{
     family = "disks",          -- "disks" (RL: rolling resistance) or "clumps" (CP: binary clumps)
@@ -25,6 +26,8 @@ local p = grainlab.params{
     out = "",                  -- default out/biaxial-<family>
     frames = 24,
     threads = 1,               -- 1 or 2: the same results bit for bit
+    ramp = 0,                  -- axial strain over which the platen speed ramps up linearly (0: abrupt start)
+    tolerance = 0.02,          -- sigma_2 may leave the confining stress by this (relative) before a warning
 }
 if p.family ~= "disks" and p.family ~= "clumps" then
     error("family must be 'disks' or 'clumps', got '" .. p.family .. "'")
@@ -52,37 +55,42 @@ local walls = scene:box{xmin = 0, ymin = 0, xmax = width, ymax = height, materia
 print(string.format("biaxial: %d grains (%s) in %.1f x %.1f mm", p.count, label, width * 1e3, height * 1e3))
 
 local t0 = os.clock()
-sample.generate{scene = scene, material = grain, region = {0, 0, width, height}, count = p.count,
-                radius = {0.75e-3, 1.0e-3}, porosity = p.porosity, seed = p.seed,
-                template = p.family == "clumps" and scene:clump_template{delta = p.delta} or nil}
-local lateral, axial = biaxial.consolidate{scene = scene, walls = walls, stress = {p.confining, p.confining}}
-local w, h = biaxial.dimensions(walls)
+local _, generated = sample.generate{scene = scene, material = grain, region = {0, 0, width, height}, count = p.count,
+                                     radius = {0.75e-3, 1.0e-3}, porosity = p.porosity, seed = p.seed,
+                                     template = p.family == "clumps" and scene:clump_template{delta = p.delta} or nil}
+local lateral, axial, consolidated = biaxial.consolidate{scene = scene, walls = walls,
+                                                         stress = {p.confining, p.confining}}
+local g = measure.geometry(walls)
 print(string.format("after consolidation: porosity %.4f, coordination %.2f, contact stress (%.4g, %.4g) Pa",
-                    1 - scene:solid_area() / (w * h), scene:coordination(), scene:stress(w * h)))
+                    consolidated.porosity, scene:coordination(), scene:stress(g.area)))
 
 local shear_steps = math.floor(p.final_strain / (p.inertial_number / (diameter * math.sqrt(density / p.confining))) /
                                scene:dt())
 scene:vtk{dir = out, name = "biaxial", every = math.max(1, shear_steps // p.frames)}
 local steps0 = scene:steps()
-local rows, rate = biaxial.shear{scene = scene, walls = walls, lateral = lateral, axial = axial,
-                                 confining = p.confining, inertial_number = p.inertial_number,
-                                 final_strain = p.final_strain, diameter = diameter, density = density,
-                                 history = out .. "/history.h5", record_every = math.max(1, shear_steps // 400)}
+local rows, rate, sheared = biaxial.shear{scene = scene, walls = walls, lateral = lateral, axial = axial,
+                                          confining = p.confining, inertial_number = p.inertial_number,
+                                          final_strain = p.final_strain, diameter = diameter, density = density,
+                                          ramp_strain = p.ramp, stress_tolerance = p.tolerance,
+                                          history = out .. "/history.h5", record_every = math.max(1, shear_steps // 400)}
 local shear_steps_done = scene:steps() - steps0
 scene:close()
 
 local r = biaxial.results(rows)
 biaxial.print_results(r, label)
-local achieved = {}
-for _, row in ipairs(rows) do achieved[#achieved + 1] = row.inertial_number end
-table.sort(achieved)
 print(string.format("shear: %d steps, strain rate %.4g 1/s, inertial number %.3g (median achieved %.3g); "
                     .. "%.1f s CPU, %.1f s wall in all (%d thread%s)",
-                    shear_steps_done, rate, p.inertial_number, achieved[(#achieved + 1) // 2], os.clock() - t0,
+                    shear_steps_done, rate, p.inertial_number, sheared.inertial_number_median, os.clock() - t0,
                     grainlab.clock() - wall_t0, p.threads, p.threads == 1 and "" or "s"))
 local attributes = {family = p.family, grains = p.count, inertial_number = p.inertial_number,
                     strain_rate = rate, confining = p.confining, local_damping = p.damping, mu_r = mu_r,
-                    delta = p.delta, shear_steps = shear_steps_done}
+                    delta = p.delta, shear_steps = shear_steps_done, seed = p.seed,
+                    porosity_generation = generated.porosity, porosity_shear_start = rows[1].porosity,
+                    generation_relax_ended_by = generated.relax_ended_by,
+                    generation_relax_steps = generated.relax_steps,
+                    generation_unbalanced = generated.unbalanced,
+                    generation_overlap_max = generated.overlap_max, generation_overlap_mean = generated.overlap_mean}
+biaxial.record(attributes, consolidated, sheared)
 for k, v in pairs(r) do attributes[k] = v end
 for k, v in pairs(biaxial.definitions) do attributes["definition_" .. k] = v end
 grainlab.write_attributes(out .. "/history.h5", attributes)

@@ -343,10 +343,75 @@ int servo_target(lua_State* L) {
 
 int servo_set_stress(lua_State* L) {
     const double v = finite_arg(L, 2, "servo:set_stress", "stress");
-    Servo& s = servo(L, "servo:set_stress");
-    s.def.target = v;
-    s.steps_within = 0;
+    Handle& h = check_handle(L, 1, kServoType, "servo:set_stress");
+    ServoChange c;
+    c.target = v;
+    h.session->scene.change_servo(h.id, c);
     return 0;
+}
+
+// servo:set{stress =, max_speed =, alpha =, tolerance =, hold =, enabled =}:
+// the fields given change, the others stay; convergence is counted anew.
+int servo_set(lua_State* L) {
+    Handle& h = check_handle(L, 1, kServoType, "servo:set");
+    Options o(L, 2, "servo:set");
+    ServoChange c;
+    if (o.has("stress")) c.target = o.number("stress");
+    if (o.has("alpha")) c.alpha = o.number("alpha");
+    if (o.has("max_speed")) c.max_speed = o.number("max_speed");
+    if (o.has("tolerance")) c.tolerance = o.number("tolerance");
+    if (o.has("hold")) {
+        const std::int64_t hold = o.integer("hold");
+        require(hold > 0, "servo:set", "hold", "> 0", hold);
+        c.hold = std::uint64_t(hold);
+    }
+    if (o.has("enabled")) c.enabled = o.boolean("enabled", true);
+    o.done();
+    h.session->scene.change_servo(h.id, c);
+    return 0;
+}
+
+// servo:get() -> {stress =, alpha =, max_speed =, tolerance =, hold =, enabled =}: the settings
+// (stress is the target), what servo:set takes.
+int servo_get(lua_State* L) {
+    const Servo& s = servo(L, "servo:get");
+    lua_createtable(L, 0, 6);
+    const std::pair<const char*, double> fields[] = {{"stress", s.def.target},
+                                                     {"alpha", s.def.alpha},
+                                                     {"max_speed", s.def.max_speed},
+                                                     {"tolerance", s.def.tolerance}};
+    for (const auto& [k, v] : fields) {
+        lua_pushnumber(L, v);
+        lua_setfield(L, -2, k);
+    }
+    lua_pushinteger(L, lua_Integer(s.def.hold));
+    lua_setfield(L, -2, "hold");
+    lua_pushboolean(L, s.enabled);
+    lua_setfield(L, -2, "enabled");
+    return 1;
+}
+
+// servo:wall_stresses() -> {sigma_1, ...}: each wall's measured stress at the last step.
+int servo_wall_stresses(lua_State* L) {
+    const Servo& s = servo(L, "servo:wall_stresses");
+    lua_createtable(L, int(s.wall_stress.size()), 0);
+    for (std::size_t k = 0; k < s.wall_stress.size(); ++k) {
+        lua_pushnumber(L, s.wall_stress[k]);
+        lua_rawseti(L, -2, lua_Integer(k + 1));
+    }
+    return 1;
+}
+
+// servo:max_error(): the largest relative error of the mean stress over every
+// step since the servo was created or last changed (servo:set, set_stress, enable).
+int servo_max_error(lua_State* L) {
+    lua_pushnumber(L, servo(L, "servo:max_error").max_error);
+    return 1;
+}
+
+int servo_max_wall_error(lua_State* L) {
+    lua_pushnumber(L, servo(L, "servo:max_wall_error").max_wall_error());
+    return 1;
 }
 
 int servo_converged(lua_State* L) {
@@ -357,9 +422,10 @@ int servo_converged(lua_State* L) {
 // servo:enable(false) stops driving the walls (they keep their velocity); it still measures.
 int servo_enable(lua_State* L) {
     luaL_checktype(L, 2, LUA_TBOOLEAN);
-    Servo& s = servo(L, "servo:enable");
-    s.enabled = lua_toboolean(L, 2);
-    s.steps_within = 0;
+    Handle& h = check_handle(L, 1, kServoType, "servo:enable");
+    ServoChange c;
+    c.enabled = lua_toboolean(L, 2) != 0;
+    h.session->scene.change_servo(h.id, c);
     return 0;
 }
 
@@ -467,6 +533,11 @@ void register_handles(lua_State* L) {
                                       {"converged", guarded<servo_converged>},
                                       {"error", guarded<servo_error>},
                                       {"enable", guarded<servo_enable>},
+                                      {"set", guarded<servo_set>},
+                                      {"get", guarded<servo_get>},
+                                      {"wall_stresses", guarded<servo_wall_stresses>},
+                                      {"max_wall_error", guarded<servo_max_wall_error>},
+                                      {"max_error", guarded<servo_max_error>},
                                       {nullptr, nullptr}};
     new_metatable(L, kServoType, servo_methods);
 }

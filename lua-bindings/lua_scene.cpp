@@ -275,7 +275,7 @@ int scene_servo(lua_State* L) {
     d.max_speed = o.number("max_speed", d.max_speed);
     d.tolerance = o.number("tolerance", d.tolerance);
     const std::int64_t hold = o.integer("hold", std::int64_t(d.hold));
-    require(hold > 0, "scene:servo", "hold", "> 0", hold);
+    require(hold > 0, "scene:servo", "hold", "> 0", hold);   // before the cast to unsigned
     d.hold = std::uint64_t(hold);
     if (o.push("span") != LUA_TNIL) {
         if (!lua_istable(L, -1) || luaL_len(L, -1) != 2) raise(L, "scene:servo: span must be {wall, wall}");
@@ -311,6 +311,25 @@ int scene_stress(lua_State* L) {
     lua_pushnumber(L, t.yy);
     lua_pushnumber(L, 0.5 * (t.xy + t.yx));
     return 3;
+}
+
+// scene:overlaps() -> {max =, mean =, contacts =}: disk-disk overlaps over the smaller radius.
+int scene_overlaps(lua_State* L) {
+    const OverlapStats o = disk_overlaps(self(L, "scene:overlaps").scene);
+    lua_createtable(L, 0, 3);
+    lua_pushnumber(L, o.max);
+    lua_setfield(L, -2, "max");
+    lua_pushnumber(L, o.mean);
+    lua_setfield(L, -2, "mean");
+    lua_pushinteger(L, lua_Integer(o.contacts));
+    lua_setfield(L, -2, "contacts");
+    return 1;
+}
+
+// scene:elastic_energy(): the energy in the contacts' normal and shear springs [J].
+int scene_elastic_energy(lua_State* L) {
+    lua_pushnumber(L, contact_elastic_energy(self(L, "scene:elastic_energy").scene));
+    return 1;
 }
 
 int scene_unbalanced(lua_State* L) {
@@ -372,6 +391,18 @@ int scene_walls(lua_State* L) {
     lua_createtable(L, int(s.scene.walls().size()), 0);
     for (std::size_t k = 0; k < s.scene.walls().size(); ++k) {
         push_handle(L, 1, kWallType, s.scene.walls()[k].id);
+        lua_rawseti(L, -2, lua_Integer(k + 1));
+    }
+    return 1;
+}
+
+// scene:materials() -> {material, ...} in creation order (a restored scene's handles).
+int scene_materials(lua_State* L) {
+    Session& s = self(L, "scene:materials");
+    const std::size_t n = s.scene.materials().materials.size();
+    lua_createtable(L, int(n), 0);
+    for (std::size_t k = 0; k < n; ++k) {
+        push_handle(L, 1, kMaterialType, std::uint32_t(k));
         lua_rawseti(L, -2, lua_Integer(k + 1));
     }
     return 1;
@@ -724,6 +755,10 @@ int scene_set(lua_State* L) {
     if (o.has("local_damping")) s.scene.set_local_damping(o.number("local_damping"));
     if (o.has("track_energy")) s.scene.set_track_energy(o.boolean("track_energy", false));
     if (o.has("threads")) s.scene.set_threads(thread_count(L, o, 1));
+    if (o.has("dt") || o.has("dt_safety")) {
+        const SceneSettings& now = s.scene.settings();
+        s.scene.set_time_step(o.number("dt", now.dt), o.number("dt_safety", now.dt_safety));
+    }
     o.done();
     return 0;
 }
@@ -804,10 +839,13 @@ void register_scene(lua_State* L) {
                                 {"autosave", guarded<scene_autosave>},
                                 {"walls", guarded<scene_walls>},
                                 {"servos", guarded<scene_servos>},
+                                {"materials", guarded<scene_materials>},
                                 {"scale_radii", guarded<scene_scale_radii>},
                                 {"solid_area", guarded<scene_solid_area>},
                                 {"stress", guarded<scene_stress>},
                                 {"unbalanced_force_ratio", guarded<scene_unbalanced>},
+                                {"overlaps", guarded<scene_overlaps>},
+                                {"elastic_energy", guarded<scene_elastic_energy>},
                                 {"fill", guarded<scene_fill>},
                                 {"step", guarded<scene_step>},
                                 {"run", guarded<scene_run>},

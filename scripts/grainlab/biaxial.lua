@@ -3,134 +3,287 @@
 -- and bottom walls moving at a constant axial strain rate while the lateral
 -- walls hold the confining stress. Compression positive throughout.
 --   local biaxial = require("grainlab.biaxial")
---   local box = biaxial.box(scene, walls)          -- geometry and strains from walls
---   biaxial.consolidate{scene =, walls =, stress = {sx, sy}}
---   local rows = biaxial.shear{scene =, walls =, confining =, inertial_number =, ...}
---   local r = biaxial.results(rows)                 -- q_max, q_res, E, nu, eps_v,max
+--   local lateral, axial, c = biaxial.consolidate{scene =, walls =, stress = {sx, sy}}
+--   local rows, rate, s = biaxial.shear{scene =, walls =, lateral =, axial =, confining =,
+--                                       inertial_number =, diameter =, density =, ...}
+--   local r = biaxial.results(rows)       -- q_max, q_res, E, nu, eps_v,max
+--   biaxial.record(attributes, c, s)       -- what held and what ended each phase, for the HDF5 attributes
+-- Options are checked (grainlab.options: unknown keys, types, ranges, at the
+-- caller's file:line); a phase that raises leaves the servos, walls and
+-- materials it changed as they were (grainlab.restore). Geometry and
+-- stresses come from grainlab.measure (one snapshot per step).
+--
+-- consolidate{scene, walls, stress = {sx, sy}, alpha = 0.5, max_speed = 0.1,
+--     tolerance = 5e-3, hold = 2000, unbalanced = 1e-3, kinetic = 1e-4,
+--     check_every = 100, max_steps = 2000000, on_limit = "error" | "warn", quiet}
+--   Ends when, over the last `hold` steps, (1) every wall's stress stayed
+--   within `tolerance` of its target (per wall, tested every step by the
+--   servo: the mean of two walls can be on target while each is off), and
+--   (2) the sample was quiescent at every check (every check_every steps):
+--   unbalanced force ratio < `unbalanced` and kinetic energy < `kinetic` x
+--   the elastic energy in the contacts. Returns lateral, axial servos and a
+--   report {steps, ended_by, converged, max_wall_error, unbalanced, kinetic_ratio,
+--   porosity}: ended_by is the criterion met last ("per-wall stress" or
+--   "quiescence"), or "step limit" (an error, or a warning with on_limit = "warn").
+--
+-- shear{scene, walls, lateral, axial, confining, inertial_number | strain_rate,
+--     diameter, density, final_strain = 0.12, ramp_strain = 0, max_speed,
+--     speed_factor = 5, stress_tolerance = 0.02, transient_strain = 0,
+--     record_every = 500, history, quiet}
+--   The lateral servo's speed cap during shear is max_speed, by default
+--   speed_factor x eps_dot x W0 (W0 the width at the start of shear; the
+--   lateral walls then move up to speed_factor times the speed a dilation
+--   rate equal to the axial rate needs), never the consolidation's cap.
+--   With ramp_strain > 0 the platen speed rises linearly from 0 to its
+--   full value over that axial strain (avoids the jump at an abrupt start).
+--   sigma_2 (the lateral servo's mean wall stress) is watched from
+--   transient_strain on: if it leaves the confining stress by more than
+--   stress_tolerance (relative) the protocol warns once and the report says
+--   so. The largest deviation is the servo's own, over every step
+--   (servo:max_error); the strain where it happened is from the checks
+--   (every 10 steps).
+--   Returns rows, the strain rate, and a report {confining_held,
+--   sigma2_max_deviation, sigma2_max_deviation_strain, inertial_number_median,
+--   lateral_max_speed, ramp_strain, steps}.
+local options = require("grainlab.options")
+local measure = require("grainlab.measure")
+local restore = require("grainlab.restore")
 local biaxial = {}
-
-local function check_options(opts, known, where)
-    for k in pairs(opts) do
-        if not known[k] then error(where .. ": unknown option '" .. tostring(k) .. "'", 3) end
-    end
-end
-
-local function mid_x(w) local a, b = w:ends() return 0.5 * (a[1] + b[1]) end
-local function mid_y(w) local a, b = w:ends() return 0.5 * (a[2] + b[2]) end
 
 -- Sample dimensions from the wall positions (walls from scene:box).
 function biaxial.dimensions(walls)
-    return mid_x(walls.right) - mid_x(walls.left), mid_y(walls.top) - mid_y(walls.bottom)
+    local g = measure.geometry(walls)
+    return g.width, g.height
 end
 
--- Wall stresses: force on the wall per loaded length (unit thickness).
+-- Wall stresses (force on the walls per loaded length, unit thickness): sigma_yy, sigma_xx.
 function biaxial.wall_stresses(walls)
-    local w, h = biaxial.dimensions(walls)
-    local _, ft = walls.top:force()
-    local _, fb = walls.bottom:force()
-    local fl = walls.left:force()
-    local fr = walls.right:force()
-    return 0.5 * (ft - fb) / w, 0.5 * (fr - fl) / h   -- sigma_yy, sigma_xx
+    local w = measure.geometry(walls).walls
+    return 0.5 * (w.bottom.sigma + w.top.sigma), 0.5 * (w.left.sigma + w.right.sigma)
 end
 
-local function servos(scene, walls, sx, sy, opts)
-    local common = {alpha = opts.alpha or 0.5, max_speed = opts.max_speed or 0.1, tolerance = opts.tolerance or 5e-3,
-                    hold = opts.hold or 200}
-    local x = scene:servo{walls = {walls.left, walls.right}, stress = sx, span = {walls.bottom, walls.top},
-                          alpha = common.alpha, max_speed = common.max_speed, tolerance = common.tolerance,
-                          hold = common.hold}
-    local y = scene:servo{walls = {walls.bottom, walls.top}, stress = sy, span = {walls.left, walls.right},
-                          alpha = common.alpha, max_speed = common.max_speed, tolerance = common.tolerance,
-                          hold = common.hold}
-    return x, y
-end
+local function warn(text) io.stderr:write(options.caller() .. text .. "\n") end
 
--- Isotropic (sx = sy) or anisotropic consolidation; runs until both servos
--- have converged. Returns the two servos (lateral, axial).
+local consolidate_spec = {
+    scene = {type = "scene", required = true},
+    walls = {type = "walls", required = true},
+    stress = {type = "table", required = true},
+    alpha = {type = "number", default = 0.5, check = options.open(0, 2)},
+    max_speed = {type = "number", default = 0.1, check = options.above(0)},
+    tolerance = {type = "number", default = 5e-3, check = options.above(0)},
+    hold = {type = "integer", default = 2000, check = options.at_least(1)},
+    unbalanced = {type = "number", default = 1e-3, check = options.above(0)},
+    kinetic = {type = "number", default = 1e-4, check = options.above(0)},
+    check_every = {type = "integer", default = 100, check = options.at_least(1)},
+    max_steps = {type = "integer", default = 2000000, check = options.at_least(1)},
+    on_limit = {type = "string", default = "error", one_of = {"error", "warn"}},
+    quiet = {type = "boolean", default = false},
+}
+
+-- Isotropic (sx = sy) or anisotropic consolidation: see the header.
 function biaxial.consolidate(opts)
-    check_options(opts, {scene = 1, walls = 1, stress = 1, alpha = 1, max_speed = 1, tolerance = 1, hold = 1,
-                         max_steps = 1, quiet = 1}, "biaxial.consolidate")
-    local scene = opts.scene
-    local sx, sy = opts.stress[1], opts.stress[2] or opts.stress[1]
-    local lateral, axial = servos(scene, opts.walls, sx, sy, opts)
-    local steps = scene:run{steps = opts.max_steps or 2000000, check_every = 100, ["until"] = function()
-        return lateral:converged() and axial:converged()
+    local o = options.check("biaxial.consolidate", opts, consolidate_spec)
+    local sx, sy = o.stress[1], o.stress[2] or o.stress[1]
+    if type(sx) ~= "number" or type(sy) ~= "number" then
+        options.fail("biaxial.consolidate", "stress must be {sigma_x [, sigma_y]} in Pa, got " .. options.describe(sx))
+    end
+    local scene, walls = o.scene, o.walls
+    local law = {alpha = o.alpha, max_speed = o.max_speed, tolerance = o.tolerance, hold = o.hold}
+    local lateral = scene:servo{walls = {walls.left, walls.right}, stress = sx, span = {walls.bottom, walls.top},
+                                alpha = law.alpha, max_speed = law.max_speed, tolerance = law.tolerance, hold = law.hold}
+    local axial = scene:servo{walls = {walls.bottom, walls.top}, stress = sy, span = {walls.left, walls.right},
+                              alpha = law.alpha, max_speed = law.max_speed, tolerance = law.tolerance, hold = law.hold}
+    local m = measure.tracker{scene = scene, walls = walls}
+    -- Quiescence must hold at every check of the window: count the steps since it last failed.
+    local quiet_since, stress_since
+    local function quiescent(snap)
+        local e = scene:elastic_energy()
+        return snap.unbalanced < o.unbalanced and e > 0 and snap.kinetic < o.kinetic * e
+    end
+    local steps = scene:run{steps = o.max_steps, check_every = o.check_every, ["until"] = function()
+        local snap = m:now()
+        if quiescent(snap) then quiet_since = quiet_since or snap.step else quiet_since = nil end
+        local held = lateral:converged() and axial:converged()
+        if held then stress_since = stress_since or snap.step else stress_since = nil end
+        return held and quiet_since ~= nil and snap.step - quiet_since >= o.hold
     end}
-    if not (lateral:converged() and axial:converged()) then
-        error(string.format("biaxial.consolidate: not converged after %d steps (stress errors %.3g, %.3g)", steps,
-                            lateral:error(), axial:error()), 2)
+    local snap = m:now()
+    local e = scene:elastic_energy()
+    local report = {steps = steps, max_wall_error = math.max(lateral:max_wall_error(), axial:max_wall_error()),
+                    unbalanced = snap.unbalanced, kinetic_ratio = e > 0 and snap.kinetic / e or math.huge,
+                    porosity = snap.porosity, hold = o.hold}
+    report.converged = lateral:converged() and axial:converged() and quiet_since ~= nil
+                       and snap.step - quiet_since >= o.hold
+    if report.converged then
+        -- The criterion met last is the one that ended it (the servo's per-wall
+        -- count starts hold steps before it is converged).
+        local stress_met = (stress_since or snap.step) - o.hold
+        report.ended_by = stress_met >= quiet_since and "per-wall stress" or "quiescence"
+    else
+        report.ended_by = "step limit"
+        local text = string.format("biaxial.consolidate: not converged after %d steps (largest wall stress error %.3g, "
+                                   .. "tolerance %.3g; unbalanced force ratio %.3g, limit %.3g; kinetic/elastic %.3g, "
+                                   .. "limit %.3g)", steps, report.max_wall_error, o.tolerance, report.unbalanced,
+                                   o.unbalanced, report.kinetic_ratio, o.kinetic)
+        if o.on_limit == "error" then options.fail("biaxial.consolidate", (text:gsub("^biaxial.consolidate: ", ""))) end
+        warn("warning: " .. text)
     end
-    if not opts.quiet then
-        print(string.format("consolidated in %d steps: sigma_x %.4g Pa, sigma_y %.4g Pa (targets %.4g, %.4g)", steps,
-                            lateral:stress(), axial:stress(), sx, sy))
+    if not o.quiet then
+        print(string.format("consolidated in %d steps, ended by %s: sigma_x %.4g Pa, sigma_y %.4g Pa (targets %.4g, %.4g; "
+                            .. "largest wall error %.2g), unbalanced force ratio %.2g, kinetic/elastic %.2g, porosity %.4f",
+                            steps, report.ended_by, lateral:stress(), axial:stress(), sx, sy, report.max_wall_error,
+                            report.unbalanced, report.kinetic_ratio, report.porosity))
     end
-    return lateral, axial
+    return lateral, axial, report
 end
 
--- Shear: returns the recorded rows {eps1, eps2, epsv, q, p, s1, s2, I, porosity, ...}.
--- Loading rate: inertial_number I = eps_dot d sqrt(rho / p), or strain_rate directly.
+local shear_spec = {
+    scene = {type = "scene", required = true},
+    walls = {type = "walls", required = true},
+    lateral = {type = "servo", required = true},
+    axial = {type = "servo", required = true},
+    confining = {type = "number", required = true, check = options.above(0)},
+    inertial_number = {type = "number", check = options.above(0)},
+    strain_rate = {type = "number", check = options.above(0)},
+    diameter = {type = "number", check = options.above(0)},
+    density = {type = "number", check = options.above(0)},
+    final_strain = {type = "number", default = 0.12, check = options.open(0, 1)},
+    ramp_strain = {type = "number", default = 0, check = options.closed(0, 0.5)},
+    max_speed = {type = "number", check = options.above(0)},
+    speed_factor = {type = "number", default = 5, check = options.above(0)},
+    stress_tolerance = {type = "number", default = 0.02, check = options.above(0)},
+    transient_strain = {type = "number", default = 0, check = options.at_least(0)},
+    record_every = {type = "integer", default = 500, check = options.at_least(1)},
+    history = {type = "string"},
+    quiet = {type = "boolean", default = false},
+}
+
+-- The history columns the shear records (besides the scene's own).
+biaxial.columns = {"eps1", "eps2", "epsv", "q", "p", "s1", "s2", "porosity", "inertial_number", "unbalanced"}
+
+-- Shear: see the header. Rows: {eps1, eps2, epsv, q, p, s1, s2, porosity, inertial_number}.
 function biaxial.shear(opts)
-    check_options(opts, {scene = 1, walls = 1, lateral = 1, axial = 1, confining = 1, inertial_number = 1,
-                         strain_rate = 1, final_strain = 1, diameter = 1, density = 1, record_every = 1,
-                         history = 1, quiet = 1}, "biaxial.shear")
-    local scene, walls = opts.scene, opts.walls
-    local w0, h0 = biaxial.dimensions(walls)
-    local p0 = opts.confining
-    local rate = opts.strain_rate
-    if not rate then
-        rate = opts.inertial_number / (opts.diameter * math.sqrt(opts.density / p0))
+    local o = options.check("biaxial.shear", opts, shear_spec)
+    local scene, walls, p0 = o.scene, o.walls, o.confining
+    local rate = o.strain_rate
+    if (rate == nil) == (o.inertial_number == nil) then
+        options.fail("biaxial.shear", "give one of inertial_number and strain_rate")
     end
-    local final = opts.final_strain or 0.12
-    opts.axial:enable(false)
-    opts.lateral:set_stress(p0)
-    -- Top and bottom move together: the axial strain rate of the sample is rate.
-    walls.top:set_velocity(0, -0.5 * rate * h0)
-    walls.bottom:set_velocity(0, 0.5 * rate * h0)
-    local solid = scene:solid_area()
+    if not (o.diameter and o.density) then
+        options.fail("biaxial.shear", "diameter and density are needed (the inertial number is recorded)")
+    end
+    local scale = o.diameter * math.sqrt(o.density / p0)   -- I = eps_dot * scale at p = p0
+    rate = rate or o.inertial_number / scale
+    local m = measure.tracker{scene = scene, walls = walls, derive = function(snap)
+        snap.eps1, snap.eps2, snap.epsv = snap.eps_y, snap.eps_x, snap.eps_v
+        snap.s1, snap.s2 = snap.sigma_y, snap.sigma_x
+        snap.q, snap.p = snap.s1 - snap.s2, 0.5 * (snap.s1 + snap.s2)
+        snap.inertial_number = rate * o.diameter * math.sqrt(o.density / math.max(snap.p, 1e-300))
+    end}
+    local g0 = m.reference
+    local w0, h0 = g0.width, g0.height
+    local cap = o.max_speed or o.speed_factor * rate * w0
+    local report = {confining = p0, confining_held = true, sigma2_max_deviation = 0, sigma2_max_deviation_strain = 0,
+                    lateral_max_speed = cap, ramp_strain = o.ramp_strain, stress_tolerance = o.stress_tolerance,
+                    strain_rate = rate}
     local rows = {}
-    local function state()
-        local w, h = biaxial.dimensions(walls)
-        local s1, s2 = biaxial.wall_stresses(walls)
-        local eps1, eps2 = (h0 - h) / h0, (w0 - w) / w0
-        local p = 0.5 * (s1 + s2)
-        return {eps1 = eps1, eps2 = eps2, epsv = eps1 + eps2 - eps1 * eps2, q = s1 - s2, p = p, s1 = s1, s2 = s2,
-                porosity = 1 - solid / (w * h),
-                inertial_number = rate * opts.diameter * math.sqrt(opts.density / math.max(p, 1e-300))}
+    local function platens(speed)
+        walls.top:set_velocity(0, -0.5 * speed * h0)
+        walls.bottom:set_velocity(0, 0.5 * speed * h0)
     end
-    if opts.history then
-        local columns = {}
-        for _, name in ipairs{"eps1", "eps2", "epsv", "q", "p", "s1", "s2", "porosity", "inertial_number"} do
-            columns[name] = function() return state()[name] end
+    local saved = {servos = {o.lateral, o.axial}, walls = {walls.top, walls.bottom, walls.left, walls.right}}
+    restore.protect(saved, function()
+        o.axial:enable(false)
+        o.lateral:set{stress = p0, max_speed = cap}
+        platens(o.ramp_strain > 0 and 0 or rate)
+        if o.history then
+            local columns = m:columns(biaxial.columns)
+            scene:history{file = o.history, every = o.record_every, columns = columns}
         end
-        columns.unbalanced = function() return scene:unbalanced_force_ratio() end
-        scene:history{file = opts.history, every = opts.record_every or 500, columns = columns}
+        local expected = math.floor(o.final_strain / rate / scene:dt())
+        if not o.quiet then
+            print(string.format("shear: strain rate %.4g 1/s (inertial number %.3g), lateral servo cap %.3g m/s "
+                                .. "(%s), %sabout %d steps to %.0f%%", rate, rate * scale, cap,
+                                o.max_speed and "given" or string.format("%g x eps_dot x W0", o.speed_factor),
+                                o.ramp_strain > 0 and string.format("ramp over %.3g%% axial strain, ",
+                                                                   100 * o.ramp_strain) or "",
+                                expected, 100 * o.final_strain))
+        end
+        local warned, watching = false, o.transient_strain == 0
+        local function watch(snap)
+            if not watching then
+                if snap.eps1 < o.transient_strain then return end
+                -- The servo's largest error is counted from here on.
+                o.lateral:set{stress = p0}
+                watching = true
+            end
+            local dev = math.abs(snap.s2 - p0) / p0
+            if dev > report.sigma2_max_deviation then
+                report.sigma2_max_deviation, report.sigma2_max_deviation_strain = dev, snap.eps1
+            end
+            if dev > o.stress_tolerance then
+                report.confining_held = false
+                if not warned then
+                    warned = true
+                    warn(string.format("biaxial.shear: warning: sigma_2 = %.4g Pa is %.2f%% off the confining stress "
+                                       .. "%.4g Pa at eps1 = %.3g%% (tolerance %.3g%%; lateral servo cap %.3g m/s): "
+                                       .. "the results are not at constant confinement", snap.s2, 100 * dev, p0,
+                                       100 * snap.eps1, 100 * o.stress_tolerance, cap))
+                end
+            end
+        end
+        local recorder = scene:every(o.record_every, function() rows[#rows + 1] = m:now() end)
+        -- The ramp is linear in time over 2 ramp_strain / rate, so that the
+        -- axial strain at its end is ramp_strain.
+        local ramping, t0, t_ramp = o.ramp_strain > 0, scene:time(), 2 * o.ramp_strain / rate
+        rows[1] = m:now()
+        scene:run{steps = 10 * expected + 1000, check_every = 10,
+                  ["until"] = function()
+                      local snap = m:now()
+                      if ramping then
+                          local f = math.min(1, (scene:time() - t0) / t_ramp)
+                          platens(rate * f)
+                          ramping = f < 1
+                      end
+                      watch(snap)
+                      return snap.eps1 >= o.final_strain
+                  end,
+                  progress = function()
+                      local s = m:now()
+                      return s.eps1 / o.final_strain, string.format("eps1 %.2f%%  q %.3g MPa", 100 * s.eps1, s.q / 1e6)
+                  end}
+        rows[#rows + 1] = m:now()
+        scene:cancel(recorder)
+        -- Between the checks: the servo's own largest error of sigma_2, every step.
+        local exact = o.lateral:max_error()
+        if exact > report.sigma2_max_deviation then report.sigma2_max_deviation = exact end
+        if exact > o.stress_tolerance and report.confining_held then
+            report.confining_held = false
+            warn(string.format("biaxial.shear: warning: sigma_2 left the confining stress %.4g Pa by %.2f%% between "
+                               .. "checks (tolerance %.3g%%)", p0, 100 * exact, 100 * o.stress_tolerance))
+        end
+    end)
+    platens(0)
+    local achieved = {}
+    for _, row in ipairs(rows) do achieved[#achieved + 1] = row.inertial_number end
+    table.sort(achieved)
+    report.inertial_number_median = achieved[(#achieved + 1) // 2]
+    report.inertial_number_max = achieved[#achieved]
+    if not o.quiet then
+        print(string.format("shear: sigma_2 within %.3g%% of %.4g Pa%s (largest deviation %.3g%% at eps1 = %.3g%%)",
+                            100 * o.stress_tolerance, p0, report.confining_held and "" or " NOT held",
+                            100 * report.sigma2_max_deviation, 100 * report.sigma2_max_deviation_strain))
     end
-    local expected = math.floor(final / rate / scene:dt())
-    if not opts.quiet then
-        print(string.format("shear: strain rate %.4g 1/s (inertial number %.3g), about %d steps to %.0f%%", rate,
-                            rate * opts.diameter * math.sqrt(opts.density / p0), expected, 100 * final))
-    end
-    local recorder = scene:every(opts.record_every or 500, function() rows[#rows + 1] = state() end)
-    rows[1] = state()
-    scene:run{steps = 10 * expected + 1000, check_every = 50,
-              ["until"] = function() return state().eps1 >= final end,
-              progress = function()
-                  local s = state()
-                  return s.eps1 / final, string.format("eps1 %.2f%%  q %.3g MPa", 100 * s.eps1, s.q / 1e6)
-              end}
-    rows[#rows + 1] = state()
-    scene:cancel(recorder)
-    walls.top:set_velocity(0, 0)
-    walls.bottom:set_velocity(0, 0)
-    return rows, rate
+    return rows, rate, report
 end
 
 -- The macro-parameters, with their definitions (printed and stored beside them).
 biaxial.definitions = {
     q_max = "peak deviator stress max(sigma_1 - sigma_2) [Pa]",
     q_res = "residual strength: mean q over the last 2% of axial strain [Pa]",
-    E = "Young's modulus, secant from the start of shear to q = q_max/2: q_50 / eps1_50 [Pa]",
-    nu = "Poisson's ratio over the same secant: -eps2_50 / eps1_50",
+    E = "Young's modulus, secant from the start of shear to q - q_0 = (q_max - q_0)/2, eps1 at that point "
+        .. "interpolated linearly between the rows around it: (q_50 - q_0) / (eps1_50 - eps1_0) [Pa]",
+    nu = "Poisson's ratio over the same secant: -(eps2_50 - eps2_0) / (eps1_50 - eps1_0), eps2 interpolated as eps1",
     eps_v_max = "peak volumetric contraction max(eps_v), compression positive",
 }
 
@@ -144,12 +297,19 @@ function biaxial.results(rows)
         if row.eps1 >= last - 0.02 then sum, n = sum + row.q, n + 1 end
     end
     r.q_res = sum / n
-    local q0 = rows[1].q
-    for _, row in ipairs(rows) do
-        if row.q - q0 >= 0.5 * (r.q_max - q0) and row.eps1 > 0 then
-            r.E = (row.q - q0) / (row.eps1 - rows[1].eps1)
-            r.nu = -(row.eps2 - rows[1].eps2) / (row.eps1 - rows[1].eps1)
-            r.eps1_50 = row.eps1
+    local first = rows[1]
+    local q0 = first.q
+    local half = 0.5 * (r.q_max - q0)
+    for k = 2, #rows do
+        local a, b = rows[k - 1], rows[k]
+        if b.q - q0 >= half then
+            -- Interpolate between the rows around the crossing (a below, b at or above).
+            local t = (a.q - q0 >= half or b.q == a.q) and 0 or (q0 + half - a.q) / (b.q - a.q)
+            local eps1 = a.eps1 + t * (b.eps1 - a.eps1)
+            local eps2 = a.eps2 + t * (b.eps2 - a.eps2)
+            r.eps1_50 = eps1
+            r.E = half / (eps1 - first.eps1)
+            r.nu = -(eps2 - first.eps2) / (eps1 - first.eps1)
             break
         end
     end
@@ -163,6 +323,18 @@ function biaxial.print_results(r, label)
     print(string.format("  E         = %10.4g Pa   %s", r.E or 0 / 0, biaxial.definitions.E))
     print(string.format("  nu        = %10.4g      %s", r.nu or 0 / 0, biaxial.definitions.nu))
     print(string.format("  eps_v,max = %10.4g      %s", r.eps_v_max, biaxial.definitions.eps_v_max))
+end
+
+-- What held and what ended each phase, as attributes (numbers and strings) to
+-- store beside the results: consolidation_*, shear_* (nil reports are skipped).
+function biaxial.record(attributes, consolidation, shear)
+    for prefix, report in pairs{consolidation = consolidation, shear = shear} do
+        for k, v in pairs(report or {}) do
+            if type(v) == "boolean" then v = v and 1 or 0 end
+            attributes[prefix .. "_" .. k] = v
+        end
+    end
+    return attributes
 end
 
 return biaxial

@@ -2,15 +2,31 @@
 -- placed at reduced size without overlap, grown to the target porosity with
 -- friction (and rolling resistance) switched off, then relaxed.
 --   local sample = require("grainlab.sample")
---   local reached = sample.generate{scene = s, material = m, region = {0, 0, w, h},
+--   local reached, report = sample.generate{scene = s, material = m, region = {0, 0, w, h},
 --       count = 5792, radius = {0.75e-3, 1e-3}, porosity = 0.14, template = nil, seed = 1}
+-- reached: the porosity of the region; report: {porosity =, relax_steps =,
+-- relax_ended_by = "unbalanced" | "kinetic" | "step limit", unbalanced =,
+-- kinetic_ratio =, overlap_max =, overlap_mean =, overlap_warning = bool}.
+--
+-- Relaxation ends at the first check (every 200 steps) where either the
+-- unbalanced force ratio is below relax_tolerance (1e-3: a jammed packing in
+-- equilibrium), or the kinetic energy is below relax_kinetic (1e-6) of the
+-- elastic energy stored in the contacts (scene:elastic_energy, the larger of
+-- its values at the end of growth and now) (an unjammed or barely
+-- jammed sample, where the net and contact forces are both ~0 and their
+-- ratio never settles, meets this one), or after relax_steps (200000); which
+-- ended it is reported.
+--
+-- Overlaps: a frictionless sample grown far past jamming reaches its porosity
+-- by squeezing the grains (porosity 0.01 "reached" with overlaps of 34% of the
+-- smaller radius). Above overlap_warning (default 0.05 = 5% of the smaller
+-- radius, where a linear contact is far outside its small-strain range:
+-- the packing is not a packing of grains) it warns and reports it.
+-- The material's friction and rolling friction are restored, also when
+-- anything raises (grainlab.restore).
+local options = require("grainlab.options")
+local restore = require("grainlab.restore")
 local sample = {}
-
-local function check_options(opts, known, where)
-    for k in pairs(opts) do
-        if not known[k] then error(where .. ": unknown option '" .. tostring(k) .. "'", 3) end
-    end
-end
 
 -- Porosity of a rectangle {x0, y0, x1, y1}: 1 - (area of the grains) / (area of the rectangle).
 function sample.porosity(scene, region)
@@ -18,43 +34,82 @@ function sample.porosity(scene, region)
     return 1 - scene:solid_area() / area
 end
 
+local spec = {
+    scene = {type = "scene", required = true},
+    material = {type = "material", required = true},
+    region = {type = "region", required = true},
+    count = {type = "integer", required = true, check = options.at_least(1)},
+    radius = {type = "range", required = true},
+    porosity = {type = "number", required = true, check = options.open(0, 1)},
+    template = {type = "template"},
+    seed = {type = "integer", default = 1},
+    start_fraction = {type = "number", default = 0.35, check = options.open(0, 1)},
+    increments = {type = "integer", default = 40, check = options.at_least(1)},
+    steps_per_increment = {type = "integer", default = 200, check = options.at_least(0)},
+    relax_steps = {type = "integer", default = 200000, check = options.at_least(0)},
+    relax_tolerance = {type = "number", default = 1e-3, check = options.above(0)},
+    relax_kinetic = {type = "number", default = 1e-6, check = options.above(0)},
+    overlap_warning = {type = "number", default = 0.1, check = options.above(0)},
+    quiet = {type = "boolean", default = false},
+}
+
 function sample.generate(opts)
-    check_options(opts, {scene = 1, material = 1, region = 1, count = 1, radius = 1, porosity = 1, template = 1,
-                         seed = 1, start_fraction = 1, increments = 1, steps_per_increment = 1, relax_steps = 1,
-                         quiet = 1}, "sample.generate")
-    local scene, region, porosity = opts.scene, opts.region, opts.porosity
-    if not (porosity and porosity > 0 and porosity < 1) then
-        error("sample.generate: porosity must be in (0, 1), got " .. tostring(porosity), 2)
-    end
-    local rmin, rmax = opts.radius[1], opts.radius[2]
+    local o = options.check("sample.generate", opts, spec)
+    local scene, region, porosity = o.scene, o.region, o.porosity
+    local rmin, rmax = o.radius[1], o.radius[2]
     local area = (region[3] - region[1]) * (region[4] - region[2])
     local mean_area = math.pi * (rmin * rmin + rmin * rmax + rmax * rmax) / 3
     -- Random sequential placement jams near a solid fraction of 0.5: start well below.
-    local start = opts.start_fraction or 0.35
-    local shrink = math.sqrt(start * area / (opts.count * mean_area))
+    local shrink = math.sqrt(o.start_fraction * area / (o.count * mean_area))
     if shrink > 1 then shrink = 1 end
-    scene:fill{region = region, count = opts.count, radius = {rmin * shrink, rmax * shrink}, seed = opts.seed or 1,
-               material = opts.material, template = opts.template}
+    scene:fill{region = region, count = o.count, radius = {rmin * shrink, rmax * shrink}, seed = o.seed,
+               material = o.material, template = o.template}
 
-    local saved = opts.material:get()
-    opts.material:set{friction = 0, rolling_friction = 0}
-    -- Grow to the exact target solid area in geometric increments.
-    local target_solid = (1 - porosity) * area
-    local increments = opts.increments or 40
-    local factor = (target_solid / scene:solid_area()) ^ (1 / (2 * increments))
-    for _ = 1, increments do
-        scene:scale_radii(factor)
-        scene:step(opts.steps_per_increment or 200)
+    local report = restore.protect({materials = {o.material}}, function()
+        local saved = o.material:get()
+        o.material:set{friction = 0, rolling_friction = 0}
+        -- Grow to the exact target solid area in geometric increments.
+        local target_solid = (1 - porosity) * area
+        local factor = (target_solid / scene:solid_area()) ^ (1 / (2 * o.increments))
+        for _ = 1, o.increments do
+            scene:scale_radii(factor)
+            scene:step(o.steps_per_increment)
+        end
+        local function elastic() return scene:elastic_energy() end
+        local e0 = elastic()
+        local ended = "step limit"
+        local steps = scene:run{steps = o.relax_steps, check_every = 200, ["until"] = function()
+            if scene:unbalanced_force_ratio() < o.relax_tolerance then ended = "unbalanced" return true end
+            if scene:kinetic_energy() < o.relax_kinetic * math.max(e0, elastic()) then ended = "kinetic" return true end
+            return false
+        end}
+        o.material:set{friction = saved.friction, rolling_friction = saved.rolling_friction}
+        local e = elastic()
+        local ov = scene:overlaps()
+        return {relax_steps = steps, relax_ended_by = ended, unbalanced = scene:unbalanced_force_ratio(),
+                kinetic_ratio = e > 0 and scene:kinetic_energy() / e or 0, overlap_max = ov.max,
+                overlap_mean = ov.mean, overlap_warning = ov.max > o.overlap_warning}
+    end)
+    report.porosity = sample.porosity(scene, region)
+    if not o.quiet then
+        print(string.format("sample: %d grains, porosity %.4f (target %.4f); relaxed %d steps, ended by %s "
+                            .. "(unbalanced force ratio %.2g, kinetic/elastic %.2g); overlaps max %.3g, mean %.3g "
+                            .. "of the smaller radius", scene:count(), report.porosity, porosity, report.relax_steps,
+                            report.relax_ended_by, report.unbalanced, report.kinetic_ratio, report.overlap_max,
+                            report.overlap_mean))
     end
-    scene:run{steps = opts.relax_steps or 20000, check_every = 200,
-              ["until"] = function() return scene:unbalanced_force_ratio() < 1e-3 end}
-    opts.material:set{friction = saved.friction, rolling_friction = saved.rolling_friction}
-    local reached = sample.porosity(scene, region)
-    if not opts.quiet then
-        print(string.format("sample: %d grains, porosity %.4f (target %.4f), unbalanced force ratio %.2g",
-                            scene:count(), reached, porosity, scene:unbalanced_force_ratio()))
+    if report.overlap_warning then
+        io.stderr:write(string.format("%ssample.generate: warning: overlaps up to %.3g (mean %.3g) of the smaller "
+                                      .. "radius, above %.3g: porosity %.4f is reached by squeezing the grains, not "
+                                      .. "by packing them\n", options.caller(), report.overlap_max, report.overlap_mean,
+                                      o.overlap_warning, report.porosity))
     end
-    return reached
+    if report.relax_ended_by == "step limit" and not o.quiet then
+        io.stderr:write(string.format("%ssample.generate: warning: relaxation not converged after %d steps "
+                                      .. "(unbalanced force ratio %.2g > %.2g)\n", options.caller(), report.relax_steps,
+                                      report.unbalanced, o.relax_tolerance))
+    end
+    return report.porosity, report
 end
 
 return sample

@@ -67,18 +67,17 @@ end
 do
     local scene, walls = box()
     local v_lateral, rate, every = 0.01, 2.0, 250
-    local lateral = scene:servo{walls = {walls.left, walls.right}, stress = 1e6, span = {walls.bottom, walls.top},
-                                max_speed = v_lateral}
+    local lateral = scene:servo{walls = {walls.left, walls.right}, stress = 1e6, span = {walls.bottom, walls.top}}
     local axial = scene:servo{walls = {walls.bottom, walls.top}, stress = 1e6, span = {walls.left, walls.right}}
     local first = scene:steps()
     local rows = biaxial.shear{scene = scene, walls = walls, lateral = lateral, axial = axial, confining = 1e6,
                                strain_rate = rate, final_strain = 0.01, diameter = 1.75e-3, density = 2650,
-                               record_every = every, quiet = true}
+                               record_every = every, max_speed = v_lateral, quiet = true}
     local steps = scene:steps() - first
-    -- The run stops at the first check (every 50 steps) with eps1 >= 1%, reached
-    -- at 0.01 / (rate dt) = 500 steps: the check at 500, or at 550 if the
+    -- The run stops at the first check (every 10 steps) with eps1 >= 1%, reached
+    -- at 0.01 / (rate dt) = 500 steps: the check at 500, or at 510 if the
     -- rounded eps1 falls just short of 0.01 there.
-    if steps ~= 500 and steps ~= 550 then error("shear took " .. steps .. " steps, want 500 or 550") end
+    if steps ~= 500 and steps ~= 510 then error("shear took " .. steps .. " steps, want 500 or 510") end
     -- rows[1] before the first step, then every `every` steps, then the last state.
     if #rows ~= 2 + steps // every then error("recorded " .. #rows .. " rows, want " .. 2 + steps // every) end
     for k, row in ipairs(rows) do
