@@ -9,16 +9,20 @@ add_library(grainlab_core STATIC
   clumps.cpp
   contact_kernels.cpp
   disks.cpp
+  field_measure.cpp
   fill.cpp
   integrator.cpp
   material.cpp
+  region.cpp
   memory.cpp
   rolling_equivalence.cpp
   measure.cpp
   scene.cpp
   servo.cpp
+  shear_cell.cpp
   state_hash.cpp
   stepper.cpp
+  tensor2.cpp
   thread_team.cpp
   time_step.cpp
   wall.cpp

@@ -184,6 +184,8 @@ struct SceneArchiver {
             value(p + "max_error", v.max_error);
             value(p + "enabled", v.enabled);
         }
+        // Shear cells: plain structs.
+        array("shear_cells", s.shear_cells_);
         // Candidate pairs with their contact state.
         pairs("disk_pairs", s.disk_pairs_);
         pairs("wall_pairs", s.wall_pairs_);

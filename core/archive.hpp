@@ -24,7 +24,7 @@ struct Archive {
 };
 
 // Layout version: bump whenever a field is added, removed or changes type.
-inline constexpr int kArchiveVersion = 2;
+inline constexpr int kArchiveVersion = 3;
 
 Archive save_scene(const Scene& scene);
 // Throws InputError naming the field when a blob is missing or malformed.

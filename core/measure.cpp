@@ -52,9 +52,9 @@ std::vector<Vec2> centroids_by_id(const Scene& scene) {
     return out;
 }
 
-}  // namespace
-
-StressTensor contact_stress(const Scene& scene, double area) {
+// -(1/area) sum f (x) (x_c - x_body) over the bodies for which counts(id).
+template <typename Counts>
+StressTensor stress_of_bodies(const Scene& scene, double area, Counts counts) {
     StressTensor s;
     auto add = [&s](Vec2 f, Vec2 arm) {
         s.xx -= f.x * arm.x;
@@ -65,12 +65,25 @@ StressTensor contact_stress(const Scene& scene, double area) {
     const std::vector<Vec2> centroid = centroids_by_id(scene);
     scene.for_each_contact([&](const ContactInfo& c) {
         const Vec2 f = force_on_first(c);
-        add(f, c.point - centroid[c.body_a]);
-        if (c.body_b >= 0) add(-1.0 * f, c.point - centroid[std::size_t(c.body_b)]);
+        if (counts(c.body_a)) add(f, c.point - centroid[c.body_a]);
+        if (c.body_b >= 0 && counts(std::size_t(c.body_b))) add(-1.0 * f, c.point - centroid[std::size_t(c.body_b)]);
     });
     const double inv = 1.0 / area;
     s.xx *= inv, s.xy *= inv, s.yx *= inv, s.yy *= inv;
     return s;
+}
+
+}  // namespace
+
+StressTensor contact_stress(const Scene& scene, double area) {
+    return stress_of_bodies(scene, area, [](std::size_t) { return true; });
+}
+
+StressTensor contact_stress(const Scene& scene, const ConvexRegion& region) {
+    const std::vector<Vec2> centroid = centroids_by_id(scene);
+    std::vector<char> inside(centroid.size(), 0);
+    for (std::size_t id = 0; id < centroid.size(); ++id) inside[id] = region.contains(centroid[id]) ? 1 : 0;
+    return stress_of_bodies(scene, region.area(), [&inside](std::size_t id) { return inside[id] != 0; });
 }
 
 double unbalanced_force_ratio(const Scene& scene) {

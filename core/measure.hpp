@@ -1,7 +1,9 @@
 // Scene-wide measurements that need no bookkeeping during the step.
 #pragma once
 
+#include "core/region.hpp"
 #include "core/scene.hpp"
+#include "core/tensor2.hpp"
 
 namespace grainlab {
 
@@ -18,11 +20,12 @@ double coordination_number(const Scene& scene);
 // positive: sigma = -(1/A) sum over bodies and their contacts f (x) (x_c - x_body),
 // with x_body the body's centroid (a clump's, for its members). For a
 // disk-disk contact this is f (x) l with l the branch vector between centroids.
-struct StressTensor {
-    double xx = 0, xy = 0, yx = 0, yy = 0;
-    double mean() const { return 0.5 * (xx + yy); }
-};
+using StressTensor = Tensor2;
 StressTensor contact_stress(const Scene& scene, double area);
+// The same sum over the bodies whose centroid lies in `region` (each body's
+// share of its contacts, walls' contacts included), over the region's area:
+// the stress of a sub-sample away from the walls.
+StressTensor contact_stress(const Scene& scene, const ConvexRegion& region);
 
 // Mean magnitude of the net force on a body (contacts + gravity + applied
 // loads, elastic contact forces) over the mean magnitude of a contact force:

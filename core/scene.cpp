@@ -133,6 +133,17 @@ void Scene::set_time_step(double dt, double safety) {
     }
 }
 
+std::uint32_t Scene::add_shear_cell(const ShearCellDef& def) {
+    shear_cells_.push_back(make_shear_cell(def, walls_, wall_index(def.bottom), wall_index(def.right),
+                                           wall_index(def.top), wall_index(def.left)));
+    return static_cast<std::uint32_t>(shear_cells_.size() - 1);
+}
+
+ShearCell& Scene::shear_cell(std::uint32_t index) {
+    require(index < shear_cells_.size(), "shear cell", "index", "an existing shear cell", index);
+    return shear_cells_[index];
+}
+
 double Scene::solid_area() const {
     double a = 0.0;
     for (std::size_t k = 0; k < disks_.size(); ++k)

@@ -21,6 +21,7 @@
 #include "core/material.hpp"
 #include "core/memory.hpp"
 #include "core/servo.hpp"
+#include "core/shear_cell.hpp"
 #include "core/thread_team.hpp"
 #include "core/time_step.hpp"
 #include "core/wall.hpp"
@@ -107,6 +108,11 @@ public:
     // Change a servo's target or law; resets its convergence count.
     void change_servo(std::uint32_t index, const ServoChange& change);
     const std::vector<Servo>& servos() const { return servos_; }
+    // Simple-shear kinematics over four walls (core/shear_cell.hpp), applied
+    // every step after the servos.
+    std::uint32_t add_shear_cell(const ShearCellDef& def);   // an index
+    ShearCell& shear_cell(std::uint32_t index);
+    const std::vector<ShearCell>& shear_cells() const { return shear_cells_; }
     // Sum of the areas of all bodies (a clump's is its union's): the solid area for porosity.
     double solid_area() const;
 
@@ -202,6 +208,7 @@ private:
     std::vector<bool> id_is_clump_;
     std::vector<ClumpTemplate> templates_;
     std::vector<Servo> servos_;
+    std::vector<ShearCell> shear_cells_;
     ClumpStore clumps_;
     std::size_t free_disks_ = 0;           // rows [0, free_disks_) once partitioned by a rebuild
     bool partitioned_ = true;

@@ -1,7 +1,8 @@
 // The step pipeline, in its fixed order:
 //   contact laws (disk-disk, disk-wall; loads onto disks and walls)
 //   -> integration (leapfrog, with the scene's damping and gravity)
-//   -> servos (wall velocities from the measured stresses) -> wall kinematics
+//   -> servos (wall velocities from the measured stresses) -> shear cells
+//   (the walls' coupled motion, core/shear_cell.hpp) -> wall kinematics
 //   -> energy ledger -> pair-list check (rebuild, time step).
 // Kernels are picked once per call of step() for the scene's effect set.
 #include <algorithm>
@@ -279,6 +280,7 @@ void Scene::step(std::uint64_t n) {
         e += parts[1];
         times_.integrate += seconds_since(t);
         if (!servos_.empty()) apply_servos(servos_, walls_, dt_);
+        for (ShearCell& cell : shear_cells_) apply_shear_cell(cell, walls_, dt_);
         advance_walls(e);
         times_.walls += seconds_since(t);
 

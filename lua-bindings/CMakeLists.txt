@@ -7,6 +7,7 @@ add_library(grainlab_lua STATIC
   lua_handles.cpp
   lua_module.cpp
   lua_scene.cpp
+  lua_shear.cpp
   lua_util.cpp
   observers.cpp
   progress.cpp

@@ -6,6 +6,7 @@
 
 #include "core/rolling_equivalence.hpp"
 #include "io/hdf5_history.hpp"
+#include "lua-bindings/lua_shear.hpp"
 #include "lua-bindings/lua_types.hpp"
 #include "lua-bindings/lua_util.hpp"
 
@@ -174,6 +175,7 @@ void make_globals_strict(lua_State* L) {
 int open_module(lua_State* L) {
     register_handles(L);
     register_scene(L);
+    register_shear(L);
     const luaL_Reg functions[] = {{"scene", guarded<new_scene>},
                                   {"clock", guarded<wall_clock>},
                                   {"restore", guarded<restore_scene>},
@@ -182,6 +184,7 @@ int open_module(lua_State* L) {
                                   {"write_attributes", guarded<write_attributes>},
                                   {nullptr, nullptr}};
     luaL_newlib(L, functions);
+    add_measure_functions(L);
     lua_pushstring(L, GRAINLAB_VERSION);
     lua_setfield(L, -2, "version");
     lua_pushstring(L, GRAINLAB_SCRIPTS_DIR);

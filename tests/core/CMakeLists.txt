@@ -17,6 +17,8 @@ add_executable(test_core
   test_invariance.cpp
   test_momentum.cpp
   test_rolling.cpp
+  test_shear_cell.cpp
+  test_tensor_measure.cpp
   test_threads.cpp
   test_time_step.cpp
   test_validation.cpp
