@@ -1,6 +1,6 @@
 #include "core/field_measure.hpp"
 
-#include <Eigen/QR>
+#include <Eigen/LU>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -15,23 +15,35 @@ VelocityFit fit_velocity_gradient(const std::vector<Vec2>& x, const std::vector<
     fit.bodies = n;
     for (std::size_t k = 0; k < n; ++k) fit.centroid = fit.centroid + x[k];
     fit.centroid = (1.0 / double(n)) * fit.centroid;
-    // Columns 1, x - x_c, y - y_c (centred: a well-conditioned design matrix).
-    Eigen::MatrixXd a(n, 3);
-    Eigen::MatrixXd b(n, 2);
+    // Normal equations of the design matrix with columns 1, x - x_c, y - y_c,
+    // accumulated in fixed-size matrices: centring keeps them well conditioned
+    // (the 1 column is orthogonal to the others).
+    Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+    Eigen::Matrix<double, 3, 2> atb = Eigen::Matrix<double, 3, 2>::Zero();
+    auto row = [&](std::size_t k) { return Eigen::Vector3d(1.0, x[k].x - fit.centroid.x, x[k].y - fit.centroid.y); };
     for (std::size_t k = 0; k < n; ++k) {
-        const Eigen::Index r = Eigen::Index(k);
-        a(r, 0) = 1.0;
-        a(r, 1) = x[k].x - fit.centroid.x;
-        a(r, 2) = x[k].y - fit.centroid.y;
-        b(r, 0) = v[k].x;
-        b(r, 1) = v[k].y;
+        const Eigen::Vector3d a = row(k);
+        ata += a * a.transpose();
+        atb.col(0) += v[k].x * a;
+        atb.col(1) += v[k].y * a;
     }
-    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
-    require(qr.rank() == 3, "velocity gradient", "positions", "not all on one line, rank", qr.rank());
-    const Eigen::MatrixXd c = qr.solve(b);   // rows: v_c, d v / dx, d v / dy; columns: x, y components
+    // Fixed-size closed-form inverse (no dynamic-size kernels, whose AVX-512 code
+    // GCC 12 warns about). Collinear points: the determinant vanishes next to the
+    // product of the diagonal (the spreads along x and y).
+    const double scale = ata(0, 0) * ata(1, 1) * ata(2, 2);
+    const double det = ata.determinant();
+    require(scale > 0 && det > 1e-12 * scale, "velocity gradient", "positions",
+            "not all on one line, relative determinant", scale > 0 ? det / scale : 0.0);
+    const Eigen::Matrix<double, 3, 2> c = ata.inverse() * atb;   // rows: v_c, d v / dx, d v / dy; columns: x, y
     fit.velocity = {c(0, 0), c(0, 1)};
     fit.gradient = Tensor2{c(1, 0), c(2, 0), c(1, 1), c(2, 1)};
-    fit.rms_residual = std::sqrt((a * c - b).squaredNorm() / double(n));
+    double r2 = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const Eigen::Vector3d a = row(k);
+        const double ex = a.dot(c.col(0)) - v[k].x, ey = a.dot(c.col(1)) - v[k].y;
+        r2 += ex * ex + ey * ey;
+    }
+    fit.rms_residual = std::sqrt(r2 / double(n));
     return fit;
 }
 

@@ -17,15 +17,15 @@ Vec2 at_height(const Wall& w, double y) {
     return w.a + ((y - w.a.y) / d.y) * d;
 }
 
-// dx/dy of a side wall's line: tan(phi), phi its tilt from the vertical.
-double lean(const Wall& w) { return (w.b.x - w.a.x) / (w.b.y - w.a.y); }
+// -dx/dy of a side wall's line: tan(phi), phi its counter-clockwise tilt from the vertical.
+double lean(const Wall& w) { return -(w.b.x - w.a.x) / (w.b.y - w.a.y); }
 
 double mid_x(const Wall& w) { return 0.5 * (w.a.x + w.b.x); }
 
 // Angular velocity that turns side wall w to lean gamma (tan of its tilt) in dt.
 double turn_rate(const Wall& w, double gamma, double dt) {
     const Vec2 d = (1.0 / w.length()) * (w.b - w.a);
-    Vec2 up = (1.0 / std::sqrt(1.0 + gamma * gamma)) * Vec2{gamma, 1.0};
+    Vec2 up = (1.0 / std::sqrt(1.0 + gamma * gamma)) * Vec2{-gamma, 1.0};
     if (d.y < 0) up = -1.0 * up;
     return std::atan2(cross(d, up), dot(d, up)) / dt;
 }
@@ -64,8 +64,8 @@ ShearCell make_shear_cell(const ShearCellDef& def, std::vector<Wall>& walls, std
     const double g = 0.5 * (lean(walls[left]) + lean(walls[right]));
     require(std::fabs(g) < 1.0, where, "side walls' lean", "below 45 degrees (|gamma| < 1)", g);
     c.phase = std::asin(g);
-    c.x_top = mid_x(walls[top]) - g * (yt - ym);
-    c.x_bottom = mid_x(walls[bottom]) - g * (yb - ym);
+    c.x_top = mid_x(walls[top]) + g * (yt - ym);
+    c.x_bottom = mid_x(walls[bottom]) + g * (yb - ym);
     c.height0 = yt - yb;
     return c;
 }
@@ -81,8 +81,8 @@ void apply_shear_cell(ShearCell& c, std::vector<Wall>& walls, double dt) {
     const double yt = top.a.y + dt * top.velocity.y, yb = bottom.a.y + dt * bottom.velocity.y;
     const double ym = 0.5 * (yt + yb);
     top.omega = bottom.omega = 0.0;
-    top.velocity.x = (c.x_top + g * (yt - ym) - mid_x(top)) / dt;
-    bottom.velocity.x = (c.x_bottom + g * (yb - ym) - mid_x(bottom)) / dt;
+    top.velocity.x = (c.x_top - g * (yt - ym) - mid_x(top)) / dt;
+    bottom.velocity.x = (c.x_bottom - g * (yb - ym) - mid_x(bottom)) / dt;
     for (auto [index, x] : {std::pair{c.left, c.x_left}, std::pair{c.right, c.x_right}}) {
         Wall& w = walls[index];
         w.velocity = (1.0 / dt) * (Vec2{x, ym} - w.pivot);

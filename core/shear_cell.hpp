@@ -5,21 +5,22 @@
 //
 // The cell is a parallelogram: bottom and top walls horizontal at y_b and
 // y_t (H = y_t - y_b, mid-height y_m), side walls through fixed points
-// (x_L, y_m) and (x_R, y_m) tilted by phi from the vertical, the top leaning
-// towards +x for phi > 0. The shear strain is that of the homogeneous
+// (x_L, y_m) and (x_R, y_m) tilted by phi from the vertical, counter-clockwise
+// positive (the sign of a positive angular velocity w: the top moves towards
+// -x, the bottom towards +x). The shear strain is that of the homogeneous
 // deformation that maps the cell,
-//     gamma = tan(phi) = (horizontal offset of the top over the bottom) / H,
-// and the cell imposes the paper's law gamma = sin(phase) with
-// d(phase)/dt = w (ramped linearly in time from 0 over `ramp_time`, if set).
-// Each step, from the servo's vertical velocities of the top and bottom walls
-// (the heights H' at the end of the step follow), the cell sets
+//     gamma = tan(phi) = -(offset of the top over the bottom along x) / H,
+// i.e. gamma = -d u_x / d y, and the cell imposes the paper's law
+// gamma = sin(phase) with d(phase)/dt = w (ramped linearly in time from 0
+// over `ramp_time`, if set). Each step, from the servo's vertical velocities
+// of the top and bottom walls (the heights at the end of the step follow),
+// the cell sets
 //   - the side walls' pivots to (x_L, y_m'), (x_R, y_m') and their angular
 //     velocity to reach phi' = atan(gamma') at the end of the step (close to
-//     -w for small strain: the walls turn clockwise for gamma > 0);
+//     w for small strain);
 //   - the top and bottom walls' horizontal velocity so that their mid-points
-//     reach x_0 +- gamma' H' / 2: opposite directions, compatible with the
-//     side walls (a material point of the top wall stays on the side walls'
-//     lines).
+//     reach x_0 -+ gamma' H' / 2: opposite directions, compatible with the
+//     side walls (the corners stay on the side walls' lines).
 // Targets are positions at the end of the step, so round-off does not
 // accumulate over a run. The side walls' normal velocity is the cell's: a
 // servo on them must be disabled during shear.
@@ -67,7 +68,7 @@ void apply_shear_cell(ShearCell& cell, std::vector<Wall>& walls, double dt);
 // Geometry of the cell now (from the walls).
 struct ShearCellGeometry {
     double height = 0.0, width = 0.0;   // H (between the top and bottom lines), W (between the pivots)
-    double gamma = 0.0;                 // tan(phi) measured from the side walls (mean of both)
+    double gamma = 0.0;                 // tan(phi) measured from the side walls (mean of both): -dx/dy
     Vec2 corners[4];                    // bottom-left, bottom-right, top-right, top-left (line intersections)
     double area() const { return height * width; }
 };

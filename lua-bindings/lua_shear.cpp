@@ -1,6 +1,7 @@
 // Lua side of the simple-shear cell and of the region measurements: convert,
 // call the core, push plain numbers.
 //   scene:shear_cell{bottom =, right =, top =, left =, omega =, ramp_time = 0} -> cell
+//   scene:shear_cells() -> {cell, ...} (after grainlab.restore)
 //   cell:gamma(), cell:phase(), cell:elapsed(), cell:omega(), cell:set_omega(w), cell:hold(bool)
 //   cell:geometry() -> {height =, width =, gamma =, area =, corners = {{x, y} x 4}}
 //   cell:boundary_gradient() -> L_xx, L_xy, L_yx, L_yy (d v_i / d x_j of the walls' motion)
@@ -45,6 +46,18 @@ int scene_shear_cell(lua_State* L) {
     d.ramp_time = o.number("ramp_time", 0.0);
     o.done();
     push_handle(L, 1, kShearCellType, s.scene.add_shear_cell(d));
+    return 1;
+}
+
+// scene:shear_cells() -> {cell, ...} in creation order (a restored scene's handles).
+int scene_shear_cells(lua_State* L) {
+    Session& s = check_session(L, 1, "scene:shear_cells");
+    const std::size_t n = s.scene.shear_cells().size();
+    lua_createtable(L, int(n), 0);
+    for (std::size_t k = 0; k < n; ++k) {
+        push_handle(L, 1, kShearCellType, std::uint32_t(k));
+        lua_rawseti(L, -2, lua_Integer(k + 1));
+    }
     return 1;
 }
 
@@ -178,6 +191,7 @@ void register_shear(lua_State* L) {
     new_metatable(L, kShearCellType, cell_methods);
     // The scene's methods for the cell and the region measurements, beside register_scene's.
     const luaL_Reg scene_methods[] = {{"shear_cell", guarded<scene_shear_cell>},
+                                      {"shear_cells", guarded<scene_shear_cells>},
                                       {"velocity_gradient", guarded<scene_velocity_gradient>},
                                       {"region_stress", guarded<scene_region_stress>},
                                       {nullptr, nullptr}};

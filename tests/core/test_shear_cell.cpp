@@ -69,8 +69,9 @@ TEST(ShearCell, CornersFollowTheAnalyticPathAndTheCellStaysClosed) {
         const double t = double(n) * set.dt;
         const double g = std::sin(phase(t));
         const double yb = vb * t, yt = H + vt * t, ym = 0.5 * (yb + yt);
-        const Vec2 expected[4] = {{g * (yb - ym), yb}, {W + g * (yb - ym), yb}, {W + g * (yt - ym), yt},
-                                  {g * (yt - ym), yt}};
+        // Counter-clockwise tilt: the top moves to -x, x = x_side - gamma (y - y_m).
+        const Vec2 expected[4] = {{-g * (yb - ym), yb}, {W - g * (yb - ym), yb}, {W - g * (yt - ym), yt},
+                                  {-g * (yt - ym), yt}};
         const ShearCellGeometry geo = shear_cell_geometry(c.scene.shear_cell(k), c.scene.walls());
         const std::size_t sides[4][2] = {{c.bottom, c.left}, {c.bottom, c.right}, {c.top, c.right},
                                          {c.top, c.left}};
@@ -108,7 +109,8 @@ TEST(ShearCell, CornersFollowTheAnalyticPathAndTheCellStaysClosed) {
 }
 
 // The boundary velocity gradient: L_xy = (v_top - v_bottom)_x / H, L_yy the
-// same for y, against the analytic rates of the parallelogram.
+// same for y, against the analytic rates of the parallelogram (w > 0: the
+// top moves to -x, L_xy < 0).
 TEST(ShearCell, BoundaryVelocityGradientIsTheCellsRate) {
     SceneSettings set;
     set.dt = 1e-5;
@@ -123,9 +125,9 @@ TEST(ShearCell, BoundaryVelocityGradientIsTheCellsRate) {
     c.scene.step(5000);
     const double t = 5000 * set.dt, h = H + vt * t;
     const Tensor2 L = boundary_velocity_gradient(c.scene.shear_cell(0), c.scene.walls());
-    // The last step: offset g h grows by d(g h)/dt = g' h + g h' with g = sin(w t).
+    // The last step: the top's offset -g h along x changes by -(g' h + g h') with g = sin(w t).
     const double g = std::sin(2.0 * t), gdot = 2.0 * std::cos(2.0 * t);
-    const double expected_xy = (gdot * h + g * vt) / h;
+    const double expected_xy = -(gdot * h + g * vt) / h;
     // The step's finite difference against the derivative at its end: O(dt) relative.
     EXPECT_NEAR(L.xy, expected_xy, 1e-4 * std::fabs(expected_xy));
     EXPECT_NEAR(L.yy, vt / h, 1e-12);

@@ -8,7 +8,7 @@ endforeach()
 add_test(NAME lua_outputs COMMAND grainlab ${lua_dir}/outputs.lua dir=${CMAKE_CURRENT_BINARY_DIR}/out-test)
 
 # Servo, measurements, sample generation and the biaxial protocol.
-foreach(t servo stress_tensor strains generation protocol_library)
+foreach(t servo stress_tensor strains generation protocol_library shear_cell)
   add_test(NAME lua_${t} COMMAND grainlab ${lua_dir}/${t}.lua WORKING_DIRECTORY ${lua_dir})
 endforeach()
 # Runs the protocol twice in separate processes (bit-for-bit repeatability).
