@@ -5,8 +5,14 @@
 --   grainlab examples/biaxial.lua                          1500 disks with rolling resistance (RL)
 --   grainlab examples/biaxial.lua family=clumps delta=1.10 binary clumps (CP)
 --   grainlab examples/biaxial.lua count=5792               the paper's full size
+--   grainlab examples/biaxial.lua recipe=consolidation porosity=0.17
+--                                      porosity 0.17 after consolidation (not at generation)
+--   grainlab examples/biaxial.lua ramp=0.002 tolerance=0.01   platen ramp, sigma_2 tolerance
 -- Writes out/biaxial-<family>/: VTK frames, history.h5 (with the results as
--- attributes) and biaxial.png (q and eps_v against eps_1).
+-- attributes, and whether the assumptions held: shear_confining_held,
+-- shear_sigma2_max_deviation, consolidation_converged, consolidation_ended_by,
+-- generation_relax_ended_by, porosity_generation, porosity_shear_start,
+-- shear_inertial_number_median) and biaxial.png (q and eps_v against eps_1).
 local sample = require("grainlab.sample")
 local biaxial = require("grainlab.biaxial")
 local measure = require("grainlab.measure")
@@ -20,7 +26,9 @@ local p = grainlab.params{
     confining = 1e6,           -- [Pa]
     inertial_number = 1e-4,    -- loading rate, I = eps_dot d sqrt(rho / p)
     final_strain = 0.12,
-    porosity = 0.14,
+    porosity = 0.14,           -- the target: at generation (recipe "generation") or after consolidation
+    recipe = "generation",     -- "generation" or "consolidation" (biaxial.prepare: reduced friction while consolidating)
+    porosity_generation = 0.2, -- recipe "consolidation": the loose generation the consolidation starts from
     damping = 0.7,             -- local damping (PFC's legacy value)
     seed = 1,
     out = "",                  -- default out/biaxial-<family>
@@ -31,6 +39,9 @@ local p = grainlab.params{
 }
 if p.family ~= "disks" and p.family ~= "clumps" then
     error("family must be 'disks' or 'clumps', got '" .. p.family .. "'")
+end
+if p.recipe ~= "generation" and p.recipe ~= "consolidation" then
+    error("recipe must be 'generation' or 'consolidation', got '" .. p.recipe .. "'")
 end
 local out = p.out ~= "" and p.out or ("out/biaxial-" .. p.family)
 os.execute("mkdir -p " .. out)
@@ -55,11 +66,23 @@ local walls = scene:box{xmin = 0, ymin = 0, xmax = width, ymax = height, materia
 print(string.format("biaxial: %d grains (%s) in %.1f x %.1f mm", p.count, label, width * 1e3, height * 1e3))
 
 local t0 = os.clock()
+local by_generation = p.recipe == "generation"
 local _, generated = sample.generate{scene = scene, material = grain, region = {0, 0, width, height}, count = p.count,
-                                     radius = {0.75e-3, 1.0e-3}, porosity = p.porosity, seed = p.seed,
+                                     radius = {0.75e-3, 1.0e-3}, seed = p.seed,
+                                     porosity = by_generation and p.porosity or p.porosity_generation,
                                      template = p.family == "clumps" and scene:clump_template{delta = p.delta} or nil}
-local lateral, axial, consolidated = biaxial.consolidate{scene = scene, walls = walls,
-                                                         stress = {p.confining, p.confining}}
+local lateral, axial, consolidated, friction_factor
+if by_generation then
+    lateral, axial, consolidated = biaxial.consolidate{scene = scene, walls = walls, stress = {p.confining, p.confining}}
+else
+    local prep = biaxial.prepare{scene = scene, walls = walls, material = grain, stress = {p.confining, p.confining},
+                                 porosity = p.porosity, checkpoint = out .. "/generated.ckpt.h5"}
+    scene:close()
+    -- From here on the chosen copy is the scene.
+    scene, walls, grain, lateral, axial = prep.scene, prep.walls, prep.material, prep.lateral, prep.axial
+    consolidated, friction_factor = prep.consolidation, prep.friction
+    scene:set{threads = p.threads}
+end
 local g = measure.geometry(walls)
 print(string.format("after consolidation: porosity %.4f, coordination %.2f, contact stress (%.4g, %.4g) Pa",
                     consolidated.porosity, scene:coordination(), scene:stress(g.area)))
@@ -84,7 +107,8 @@ print(string.format("shear: %d steps, strain rate %.4g 1/s, inertial number %.3g
                     grainlab.clock() - wall_t0, p.threads, p.threads == 1 and "" or "s"))
 local attributes = {family = p.family, grains = p.count, inertial_number = p.inertial_number,
                     strain_rate = rate, confining = p.confining, local_damping = p.damping, mu_r = mu_r,
-                    delta = p.delta, shear_steps = shear_steps_done, seed = p.seed,
+                    delta = p.delta, shear_steps = shear_steps_done, seed = p.seed, recipe = p.recipe,
+                    porosity_target = p.porosity, consolidation_friction_factor = friction_factor or 1,
                     porosity_generation = generated.porosity, porosity_shear_start = rows[1].porosity,
                     generation_relax_ended_by = generated.relax_ended_by,
                     generation_relax_steps = generated.relax_steps,

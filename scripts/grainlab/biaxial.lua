@@ -137,6 +137,107 @@ function biaxial.consolidate(opts)
     return lateral, axial, report
 end
 
+local prepare_spec = {
+    scene = {type = "scene", required = true},
+    walls = {type = "walls", required = true},
+    material = {type = "material", required = true},
+    stress = {type = "table", required = true},
+    porosity = {type = "number", required = true, check = options.open(0, 1)},
+    friction = {type = "table"},
+    tolerance = {type = "number", default = 0.002, check = options.above(0)},
+    max_trials = {type = "integer", default = 8, check = options.at_least(2)},
+    checkpoint = {type = "string", required = true},
+    consolidate = {type = "table"},
+    quiet = {type = "boolean", default = false},
+}
+
+-- Preparation to a target porosity after consolidation (SPEC "Sample
+-- generation", the second recipe): the generated sample is checkpointed, and
+-- copies restored from that checkpoint are consolidated with a reduced
+-- inter-particle friction: the sliding and rolling friction both times a
+-- factor f, found by a bracketing search (regula falsi, Illinois rule, on the
+-- porosity, which grows with f), until the porosity after consolidation is within
+-- `tolerance` of `porosity`. The friction is then restored on the chosen copy
+-- before shear. Start from a loose generation (e.g. porosity 0.2: no
+-- contacts, no overlaps), so that the consolidation makes the packing.
+--   local prep = biaxial.prepare{scene =, walls =, material =, stress = {sx, sy}, porosity = 0.15,
+--       checkpoint = "out/generated.ckpt.h5", friction = {0, 1} (the bracket of f),
+--       tolerance = 0.002, max_trials = 8, consolidate = {options for biaxial.consolidate}}
+--   prep.scene, prep.walls, prep.material, prep.lateral, prep.axial: the chosen copy (a new scene:
+--       use it, not the original, from here on); prep.porosity, prep.friction (f),
+--       prep.consolidation (its report), prep.trials = {{friction =, porosity =}, ...}
+-- A target outside the porosities the bracket reaches is an error naming them.
+function biaxial.prepare(opts)
+    local o = options.check("biaxial.prepare", opts, prepare_spec)
+    local full = o.material:get()
+    local bracket = o.friction or {0, 1}
+    o.scene:checkpoint(o.checkpoint)
+    local ids = {}
+    for name, w in pairs(o.walls) do ids[name] = w:id() end
+    local material_index = o.material:id() + 1
+    local trials = {}
+    local function trial(mu)
+        local scene = grainlab.restore(o.checkpoint)
+        local walls, by_id = {}, {}
+        for _, w in ipairs(scene:walls()) do by_id[w:id()] = w end
+        for name, id in pairs(ids) do walls[name] = by_id[id] end
+        local material = scene:materials()[material_index]
+        material:set{friction = mu * full.friction, rolling_friction = mu * full.rolling_friction}
+        local c = {}
+        for k, v in pairs(o.consolidate or {}) do c[k] = v end
+        c.scene, c.walls, c.stress, c.quiet = scene, walls, o.stress, true
+        local lateral, axial, report = biaxial.consolidate(c)
+        local t = {scene = scene, walls = walls, material = material, lateral = lateral, axial = axial,
+                   consolidation = report, friction = mu, porosity = report.porosity}
+        trials[#trials + 1] = {friction = mu, porosity = report.porosity, steps = report.steps}
+        if not o.quiet then
+            print(string.format("prepare: trial %d: friction x %.4g during consolidation -> porosity %.4f (target %.4f)",
+                                #trials, mu, t.porosity, o.porosity))
+        end
+        return t
+    end
+    local lo, hi = trial(bracket[1]), trial(bracket[2])
+    if (lo.porosity - o.porosity) * (hi.porosity - o.porosity) > 0 then
+        local a, b = math.min(lo.porosity, hi.porosity), math.max(lo.porosity, hi.porosity)
+        if math.abs(lo.porosity - o.porosity) > o.tolerance and math.abs(hi.porosity - o.porosity) > o.tolerance then
+            options.fail("biaxial.prepare", string.format("porosity %.4f is out of reach: consolidating with the friction "
+                         .. "x %.4g and x %.4g gives %.4f and %.4f (change the generation porosity or the bracket)",
+                         o.porosity, bracket[1], bracket[2], a, b))
+        end
+    end
+    local best = math.abs(lo.porosity - o.porosity) < math.abs(hi.porosity - o.porosity) and lo or hi
+    -- Regula falsi with the Illinois rule: when one end is kept twice in a
+    -- row its residual is halved, so a curved porosity(f) does not stall at one end.
+    local flo, fhi, kept = lo.porosity - o.porosity, hi.porosity - o.porosity, nil
+    while math.abs(best.porosity - o.porosity) > o.tolerance and #trials < o.max_trials do
+        local f = math.min(0.95, math.max(0.05, flo / (flo - fhi)))
+        local t = trial(lo.friction + f * (hi.friction - lo.friction))
+        local ft = t.porosity - o.porosity
+        if ft * flo > 0 then
+            lo, flo = t, ft
+            if kept == "hi" then fhi = 0.5 * fhi end
+            kept = "hi"
+        else
+            hi, fhi = t, ft
+            if kept == "lo" then flo = 0.5 * flo end
+            kept = "lo"
+        end
+        if math.abs(ft) < math.abs(best.porosity - o.porosity) then best = t end
+    end
+    if math.abs(best.porosity - o.porosity) > o.tolerance then
+        io.stderr:write(string.format("%sbiaxial.prepare: warning: porosity %.4f after %d trials, target %.4f +- %.4f\n",
+                                      options.caller(), best.porosity, #trials, o.porosity, o.tolerance))
+    end
+    -- The friction back for the shear; the sample is at rest, so nothing moves.
+    best.material:set{friction = full.friction, rolling_friction = full.rolling_friction}
+    best.trials, best.target = trials, o.porosity
+    if not o.quiet then
+        print(string.format("prepare: consolidated with the friction x %.4g (restored for shear): porosity %.4f "
+                            .. "(target %.4f, %d trials)", best.friction, best.porosity, o.porosity, #trials))
+    end
+    return best
+end
+
 local shear_spec = {
     scene = {type = "scene", required = true},
     walls = {type = "walls", required = true},
@@ -254,7 +355,10 @@ function biaxial.shear(opts)
                   end}
         rows[#rows + 1] = m:now()
         scene:cancel(recorder)
-        -- Between the checks: the servo's own largest error of sigma_2, every step.
+        -- Between the checks: the servo's own largest error of sigma_2, every
+        -- step (the servo measures before the walls' move, the rows after it,
+        -- so both count).
+        for _, row in ipairs(rows) do if row.eps1 >= o.transient_strain then watch(row) end end
         local exact = o.lateral:max_error()
         if exact > report.sigma2_max_deviation then report.sigma2_max_deviation = exact end
         if exact > o.stress_tolerance and report.confining_held then
@@ -327,7 +431,19 @@ end
 
 -- What held and what ended each phase, as attributes (numbers and strings) to
 -- store beside the results: consolidation_*, shear_* (nil reports are skipped).
+biaxial.record_definitions = {
+    consolidation_ended_by = "the criterion met last: 'per-wall stress' (every wall within tolerance for hold steps) "
+        .. "or 'quiescence' (unbalanced force ratio and kinetic/elastic energy below their limits at every check of "
+        .. "the hold window), or 'step limit' (not converged)",
+    consolidation_converged = "1 if both criteria held over the hold window",
+    shear_confining_held = "1 if sigma_2 stayed within stress_tolerance of the confining stress at every step",
+    shear_sigma2_max_deviation = "largest |sigma_2 - confining| / confining over every step of the shear",
+    shear_lateral_max_speed = "the lateral servo's speed cap during shear [m/s]",
+    shear_inertial_number_median = "median over the rows of eps_dot d sqrt(rho / p), p = (sigma_1 + sigma_2) / 2",
+}
+
 function biaxial.record(attributes, consolidation, shear)
+    for k, v in pairs(biaxial.record_definitions) do attributes["definition_" .. k] = v end
     for prefix, report in pairs{consolidation = consolidation, shear = shear} do
         for k, v in pairs(report or {}) do
             if type(v) == "boolean" then v = v and 1 or 0 end

@@ -5,17 +5,26 @@
 --   local reached, report = sample.generate{scene = s, material = m, region = {0, 0, w, h},
 --       count = 5792, radius = {0.75e-3, 1e-3}, porosity = 0.14, template = nil, seed = 1}
 -- reached: the porosity of the region; report: {porosity =, relax_steps =,
--- relax_ended_by = "unbalanced" | "kinetic" | "step limit", unbalanced =,
--- kinetic_ratio =, overlap_max =, overlap_mean =, overlap_warning = bool}.
+-- relax_ended_by = "unbalanced" | "released" | "no contacts" | "step limit", unbalanced =,
+-- kinetic_ratio = kinetic / elastic energy at the end of growth, coordination =,
+-- overlap_max =, overlap_mean =, overlap_warning = bool}.
 --
--- Relaxation ends at the first check (every 200 steps) where either the
--- unbalanced force ratio is below relax_tolerance (1e-3: a jammed packing in
--- equilibrium), or the kinetic energy is below relax_kinetic (1e-6) of the
--- elastic energy stored in the contacts (scene:elastic_energy, the larger of
--- its values at the end of growth and now) (an unjammed or barely
--- jammed sample, where the net and contact forces are both ~0 and their
--- ratio never settles, meets this one), or after relax_steps (200000); which
--- ended it is reported.
+-- Relaxation ends at the first check (every 200 steps) where either
+--   "unbalanced": the unbalanced force ratio is below relax_tolerance (1e-3):
+--       a jammed packing in equilibrium; or
+--   "released": the elastic energy in the contacts is below relax_release
+--       (1e-6) of its value at the end of growth: the growth's stress is
+--       gone. This is the criterion an unjammed sample meets: frictionless
+--       binary clumps at porosity 0.14 are below their jamming density, lose
+--       nearly every contact (coordination -> 0.01-0.05) and their unbalanced
+--       force ratio, a ratio of two near-zero forces, never settles (it
+--       stayed at 0.1-0.36 after 20,000 steps); nor does their kinetic
+--       energy, as grains without contacts are not damped (it is reported,
+--       as a fraction of the growth's elastic energy; the consolidation's
+--       quiescence test is where motion must have died out);
+-- or "no contacts" (a loose target: grown without touching, nothing to relax);
+-- or after relax_steps (200000), "step limit", which warns. The report says
+-- which ended it, and the coordination number at the end.
 --
 -- Overlaps: a frictionless sample grown far past jamming reaches its porosity
 -- by squeezing the grains (porosity 0.01 "reached" with overlaps of 34% of the
@@ -48,7 +57,7 @@ local spec = {
     steps_per_increment = {type = "integer", default = 200, check = options.at_least(0)},
     relax_steps = {type = "integer", default = 200000, check = options.at_least(0)},
     relax_tolerance = {type = "number", default = 1e-3, check = options.above(0)},
-    relax_kinetic = {type = "number", default = 1e-6, check = options.above(0)},
+    relax_release = {type = "number", default = 1e-6, check = options.above(0)},
     overlap_warning = {type = "number", default = 0.1, check = options.above(0)},
     quiet = {type = "boolean", default = false},
 }
@@ -75,27 +84,35 @@ function sample.generate(opts)
             scene:scale_radii(factor)
             scene:step(o.steps_per_increment)
         end
-        local function elastic() return scene:elastic_energy() end
-        local e0 = elastic()
+        local e0 = scene:elastic_energy()
         local ended = "step limit"
-        local steps = scene:run{steps = o.relax_steps, check_every = 200, ["until"] = function()
-            if scene:unbalanced_force_ratio() < o.relax_tolerance then ended = "unbalanced" return true end
-            if scene:kinetic_energy() < o.relax_kinetic * math.max(e0, elastic()) then ended = "kinetic" return true end
+        -- Grown without ever touching (a loose target): nothing to relax.
+        local steps = scene:contact_count() == 0 and 0 or scene:run{steps = o.relax_steps, check_every = 200, ["until"] = function()
+            if scene:contact_count() > 0 and scene:unbalanced_force_ratio() < o.relax_tolerance then
+                ended = "unbalanced"
+                return true
+            end
+            if scene:elastic_energy() < o.relax_release * e0 then
+                ended = "released"
+                return true
+            end
             return false
         end}
+        if steps == 0 then ended = "no contacts" end
         o.material:set{friction = saved.friction, rolling_friction = saved.rolling_friction}
-        local e = elastic()
         local ov = scene:overlaps()
         return {relax_steps = steps, relax_ended_by = ended, unbalanced = scene:unbalanced_force_ratio(),
-                kinetic_ratio = e > 0 and scene:kinetic_energy() / e or 0, overlap_max = ov.max,
-                overlap_mean = ov.mean, overlap_warning = ov.max > o.overlap_warning}
+                kinetic_ratio = e0 > 0 and scene:kinetic_energy() / e0 or 0, coordination = scene:coordination(),
+                overlap_max = ov.max, overlap_mean = ov.mean, overlap_warning = ov.max > o.overlap_warning}
     end)
     report.porosity = sample.porosity(scene, region)
     if not o.quiet then
         print(string.format("sample: %d grains, porosity %.4f (target %.4f); relaxed %d steps, ended by %s "
-                            .. "(unbalanced force ratio %.2g, kinetic/elastic %.2g); overlaps max %.3g, mean %.3g "
+                            .. "(unbalanced force ratio %.2g, kinetic %.2g of the growth's elastic energy, "
+                            .. "coordination %.2f); overlaps max %.3g, mean %.3g "
                             .. "of the smaller radius", scene:count(), report.porosity, porosity, report.relax_steps,
-                            report.relax_ended_by, report.unbalanced, report.kinetic_ratio, report.overlap_max,
+                            report.relax_ended_by, report.unbalanced, report.kinetic_ratio, report.coordination,
+                            report.overlap_max,
                             report.overlap_mean))
     end
     if report.overlap_warning then
@@ -104,7 +121,7 @@ function sample.generate(opts)
                                       .. "by packing them\n", options.caller(), report.overlap_max, report.overlap_mean,
                                       o.overlap_warning, report.porosity))
     end
-    if report.relax_ended_by == "step limit" and not o.quiet then
+    if report.relax_ended_by == "step limit" then
         io.stderr:write(string.format("%ssample.generate: warning: relaxation not converged after %d steps "
                                       .. "(unbalanced force ratio %.2g > %.2g)\n", options.caller(), report.relax_steps,
                                       report.unbalanced, o.relax_tolerance))

@@ -1,0 +1,55 @@
+-- examples/biaxial.lua as a user runs it (small and short): the results file
+-- records whether the assumptions held, and the records agree with the
+-- history they summarise.
+--   grainlab biaxial_example.lua exe=GRAINLAB example=examples/biaxial.lua out=DIR
+local p = grainlab.params{exe = "", example = "", out = "biaxial-example"}
+if p.exe == "" or p.example == "" then error("give exe= and example=") end
+local cmd = string.format("%q %q count=300 inertial_number=1e-3 final_strain=0.03 frames=2 out=%q 2>&1", p.exe,
+                          p.example, p.out)
+local pipe = assert(io.popen(cmd))
+local output = pipe:read("a")
+if not pipe:close() then error("the example failed: " .. cmd .. "\n" .. output) end
+local file = p.out .. "/history.h5"
+
+local function attribute(name)
+    local dump = assert(io.popen(string.format("h5dump -m %%.17g -a /%s %q 2>&1", name, file))):read("a")
+    local text = dump:match('%(0%):%s*"([^"]*)"')
+    if text then return text end
+    local number = dump:match("%(0%):%s*([-%d%.eE+]+)")
+    if not number then error("no attribute " .. name .. " in " .. file .. ":\n" .. dump) end
+    return tonumber(number)
+end
+local function column(name)
+    local dump = assert(io.popen(string.format("h5dump -m %%.17g -d /history/%s %q 2>&1", name, file))):read("a")
+    local values = {}
+    for line in (dump:match("DATA%s*{(.*)}") or ""):gmatch("%(%d+%):%s*([^\n]+)") do
+        for x in line:gmatch("[-%d%.eE+]+") do values[#values + 1] = tonumber(x) end
+    end
+    if #values == 0 then error("no column " .. name .. " in " .. file) end
+    return values
+end
+local function want(cond, text) if not cond then error(text, 2) end print("ok: " .. text) end
+
+local confining = attribute("confining")
+local worst = 0
+for _, s2 in ipairs(column("s2")) do worst = math.max(worst, math.abs(s2 - confining) / confining) end
+local recorded, tolerance = attribute("shear_sigma2_max_deviation"), attribute("shear_stress_tolerance")
+-- The recorded maximum is over every step, the history's over its rows: never smaller.
+want(recorded >= worst - 1e-15 and recorded < tolerance and attribute("shear_confining_held") == 1,
+     string.format("sigma_2 deviation recorded %.4g >= the history's %.4g, below the tolerance %.3g: held", recorded,
+                   worst, tolerance))
+want(attribute("consolidation_converged") == 1 and attribute("consolidation_ended_by") ~= "step limit",
+     "consolidation converged, ended by " .. attribute("consolidation_ended_by"))
+local n0 = column("porosity")[1]
+want(attribute("porosity_shear_start") == n0 and math.abs(attribute("porosity_generation") - 0.14) < 1e-9,
+     string.format("porosity at generation %.4f (recipe %s), at the start of shear %.4f = the history's first row",
+                   attribute("porosity_generation"), attribute("recipe"), n0))
+local I = attribute("shear_inertial_number_median")
+local achieved = column("inertial_number")
+table.sort(achieved)
+want(I == achieved[(#achieved + 1) // 2] or math.abs(I / achieved[(#achieved + 1) // 2] - 1) < 0.05,
+     string.format("achieved inertial number recorded (median %.3g, history's median %.3g)", I,
+                   achieved[(#achieved + 1) // 2]))
+want(type(attribute("generation_relax_ended_by")) == "string" and type(attribute("definition_shear_confining_held"))
+     == "string", "the generation's relaxation criterion and the records' definitions are stored")
+print("biaxial_example: ok")
