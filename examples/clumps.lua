@@ -25,3 +25,4 @@ local e = scene:energy()
 print(string.format("settled after %d steps (%.3f s): kinetic %.3g J, coordination %.2f, energy imbalance %.2g%% of dissipated",
                     steps, scene:time(), scene:kinetic_energy(), scene:coordination(), 100 * e.imbalance / e.dissipated))
 scene:close()
+require("grainlab.render").print_command(p.out .. "/clumps.pvd")

@@ -31,3 +31,4 @@ print(string.format("settled after %d steps (%.3f s): coordination %.2f; dissipa
                     steps, scene:time(), scene:coordination(), e.dissipated, e.friction, e.rolling, e.viscous_damping,
                     100 * e.imbalance / e.dissipated))
 scene:close()
+require("grainlab.render").print_command(p.out .. "/rolling.pvd")

@@ -70,3 +70,4 @@ local _, right = walls.right:force()
 print(string.format("weight %.4g N carried by the bottom wall %.4g N and by friction on the side walls %.4g N",
                     weight, -bottom, -(left + right)))
 scene:close()
+require("grainlab.render").print_command(p.out .. "/settle.pvd")

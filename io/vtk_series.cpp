@@ -148,6 +148,29 @@ vtkSmartPointer<vtkDoubleArray> vectors(const char* name, const Values& xs, cons
     return array;
 }
 
+// (cos a, sin a, 0): the vector ParaView's Glyph filter orients by.
+vtkSmartPointer<vtkDoubleArray> orientation(const Values& angles) {
+    auto array = vtkSmartPointer<vtkDoubleArray>::New();
+    array->SetName("orientation");
+    array->SetNumberOfComponents(3);
+    array->SetNumberOfTuples(static_cast<vtkIdType>(angles.size()));
+    for (std::size_t i = 0; i < angles.size(); ++i) {
+        const double tuple[3] = {std::cos(angles[i]), std::sin(angles[i]), 0.0};
+        array->SetTypedTuple(static_cast<vtkIdType>(i), tuple);
+    }
+    return array;
+}
+
+// Each segment owns its two points, so a per-segment value repeated on both
+// ends is exact point data: filters that take point scalars (Tube's radius)
+// use it without a Cell Data to Point Data step.
+Values on_both_ends(const Values& per_segment) {
+    Values out;
+    out.reserve(2 * per_segment.size());
+    for (const double v : per_segment) out.insert(out.end(), {v, v});
+    return out;
+}
+
 vtkSmartPointer<vtkTypeInt64Array> integers(const char* name, const Ids& values) {
     auto array = vtkSmartPointer<vtkTypeInt64Array>::New();
     array->SetName(name);
@@ -206,6 +229,7 @@ vtkSmartPointer<vtkPolyData> particles_data(const DiskFrame& d) {
     p->AddArray(vectors("velocity", d.vx, d.vy));
     p->AddArray(scalars("angular_velocity", d.omega));
     p->AddArray(scalars("angle", d.angle));
+    p->AddArray(orientation(d.angle));
     p->AddArray(vectors("displacement", d.ux, d.uy));
     p->AddArray(integers("id", d.id));
     p->AddArray(integers("clump_id", d.clump));
@@ -218,6 +242,7 @@ vtkSmartPointer<vtkPolyData> clumps_data(const ClumpFrame& c) {
     data->SetVerts(consecutive_cells(c.size(), 1));
     vtkPointData* p = data->GetPointData();
     p->AddArray(scalars("angle", c.angle));
+    p->AddArray(orientation(c.angle));
     p->AddArray(scalars("radius", c.radius));
     p->AddArray(vectors("velocity", c.vx, c.vy));
     p->AddArray(scalars("angular_velocity", c.omega));
@@ -246,6 +271,9 @@ vtkSmartPointer<vtkPolyData> contacts_data(const ContactFrame& k) {
     c->AddArray(vectors("normal", k.nx, k.ny));
     c->AddArray(integers("body_a", k.a));
     c->AddArray(integers("body_b", k.b));
+    vtkPointData* p = data->GetPointData();
+    p->AddArray(scalars("normal_force", on_both_ends(k.fn)));
+    p->AddArray(scalars("shear_force", on_both_ends(k.fs)));
     return data;
 }
 
@@ -370,7 +398,7 @@ void VtkSeries::write_collection() const {
     for (std::size_t i = 0; i < times_.size(); ++i) {
         for (std::size_t p = 0; p < (has_clumps_[i] ? 4u : 3u); ++p) {
             text += "    <DataSet timestep=\"" + exact(times_[i]) + "\" group=\"\" part=\"" +
-                    std::to_string(p) + "\" file=\"" + xml_escape(frame_file(kParts[p], i)) +
+                    std::to_string(p) + "\" name=\"" + kParts[p] + "\" file=\"" + xml_escape(frame_file(kParts[p], i)) +
                     "\"/>\n";
         }
     }

@@ -14,12 +14,17 @@ namespace grainlab::io {
 // Frame k of a series with base name B in directory D produces
 //   D/B_particles_<k>.vtp  disks: a vertex per centre, point data
 //                          radius, velocity, angular_velocity, angle,
-//                          displacement, id, clump_id
+//                          orientation (cos, sin, 0 of angle), displacement,
+//                          id, clump_id
 //   D/B_walls_<k>.vtp      a line per wall, cell data force, moment, id
 //   D/B_contacts_<k>.vtp   a line per contact, cell data normal_force,
-//                          shear_force, normal, body_a, body_b
+//                          shear_force, normal, body_a, body_b, and
+//                          normal_force, shear_force also as point data
+//                          (the same value on both ends of the line)
 // with <k> zero padded to 6 digits, and rewrites D/B.pvd to list every
-// frame so far (part 0/1/2 = particles/walls/contacts, timestep = time).
+// frame so far (part 0/1/2 = particles/walls/contacts, timestep = time;
+// each part carries its name, so ParaView's blocks are named particles,
+// walls, contacts and clumps).
 // Every file is written to "<name>.tmp" and renamed over <name>, so a run
 // killed mid-write never leaves a truncated file behind.
 // How the arrays are stored: LZ4 by default (ParaView reads it; a fifth of
@@ -42,7 +47,7 @@ public:
     // write fails; the frame then does not count and the next write reuses
     // its index.
     // `clumps` (optional) adds D/B_clumps_<k>.vtp, part 3: a vertex per clump
-    // centroid with point data angle, radius, velocity, angular_velocity, id.
+    // centroid with point data angle, orientation, radius, velocity, angular_velocity, id.
     void write(std::int64_t step, double time, const DiskFrame& disks,
                const WallFrame& walls, const ContactFrame& contacts,
                const ClumpFrame* clumps = nullptr);

@@ -4,6 +4,7 @@
 #include "io/vtk_series.hpp"
 #include "io/vtk_writer_thread.hpp"
 
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -155,6 +156,15 @@ TEST_F(IoTest, VtkFramesReadBackWithVtk) {
         EXPECT_DOUBLE_EQ(velocity->GetComponent(1, 2), 0.0);
         for (const char* name : {"angular_velocity", "angle", "displacement", "id", "clump_id"})
             EXPECT_NE(particles->GetPointData()->GetArray(name), nullptr) << name;
+        vtkDataArray* angle = particles->GetPointData()->GetArray("angle");
+        vtkDataArray* orientation = particles->GetPointData()->GetArray("orientation");
+        ASSERT_NE(orientation, nullptr);
+        ASSERT_EQ(orientation->GetNumberOfComponents(), 3);
+        for (vtkIdType i = 0; i < n; ++i) {
+            EXPECT_DOUBLE_EQ(orientation->GetComponent(i, 0), std::cos(angle->GetTuple1(i)));
+            EXPECT_DOUBLE_EQ(orientation->GetComponent(i, 1), std::sin(angle->GetTuple1(i)));
+            EXPECT_EQ(orientation->GetComponent(i, 2), 0.0);
+        }
         EXPECT_EQ(particles->GetPointData()->GetArray("id")->GetTuple1(1), 101.0);
         EXPECT_EQ(particles->GetPointData()->GetArray("clump_id")->GetTuple1(0), -1.0);
         vtkDataArray* time = particles->GetFieldData()->GetArray("TimeValue");
@@ -186,6 +196,15 @@ TEST_F(IoTest, VtkFramesReadBackWithVtk) {
         for (vtkIdType i = 0; i < k; ++i)
             EXPECT_DOUBLE_EQ(normal_force->GetTuple1(i), 10.0 + static_cast<double>(i));
         EXPECT_NE(contacts->GetCellData()->GetArray("shear_force"), nullptr);
+        // The same forces on both ends of each line, as point data (for a Tube's radius).
+        for (const char* name : {"normal_force", "shear_force"}) {
+            vtkDataArray* on_points = contacts->GetPointData()->GetArray(name);
+            vtkDataArray* on_cells = contacts->GetCellData()->GetArray(name);
+            ASSERT_NE(on_points, nullptr) << name;
+            ASSERT_EQ(on_points->GetNumberOfTuples(), 2 * k) << name;
+            for (vtkIdType i = 0; i < 2 * k; ++i)
+                EXPECT_EQ(on_points->GetTuple1(i), on_cells->GetTuple1(i / 2)) << name << " point " << i;
+        }
         vtkDataArray* normal = contacts->GetCellData()->GetArray("normal");
         ASSERT_NE(normal, nullptr);
         EXPECT_EQ(normal->GetNumberOfComponents(), 3);
@@ -216,6 +235,7 @@ TEST_F(IoTest, CollectionListsEveryFrameWithItsTime) {
         EXPECT_STREQ(dataset->GetName(), "DataSet");
         EXPECT_EQ(std::stod(dataset->GetAttribute("timestep")), times[f]);
         EXPECT_EQ(std::stoi(dataset->GetAttribute("part")), p);
+        EXPECT_STREQ(dataset->GetAttribute("name"), parts[p]);  // ParaView's block name
         const std::string file = dataset->GetAttribute("file");
         EXPECT_EQ(file, std::string("run_") + parts[p] + "_00000" + std::to_string(f) + ".vtp");
         EXPECT_TRUE(fs::exists(dir / file)) << file;
