@@ -77,6 +77,11 @@ void apply_shear_cell(ShearCell& c, std::vector<Wall>& walls, double dt) {
     }
     const double g = std::sin(c.phase);
     Wall &top = walls[c.top], &bottom = walls[c.bottom];
+    if (c.def.hold_mid_height) {
+        const double closing = top.velocity.y - bottom.velocity.y;
+        top.velocity.y = 0.5 * closing;
+        bottom.velocity.y = -0.5 * closing;
+    }
     // Heights at the end of the step, with the servo's vertical velocities.
     const double yt = top.a.y + dt * top.velocity.y, yb = bottom.a.y + dt * bottom.velocity.y;
     const double ym = 0.5 * (yt + yb);

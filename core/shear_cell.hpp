@@ -38,6 +38,14 @@ struct ShearCellDef {
     std::uint32_t bottom = 0, right = 0, top = 0, left = 0;   // wall ids
     double omega = 0.0;       // w [1/s]; gamma = sin(w t) once ramped
     double ramp_time = 0.0;   // [s]: w grows linearly from 0 over this time (0: full w at once)
+    // Keep the servo's change of height only, split equally between the top and
+    // bottom walls (the mid-height stays put). A common vertical motion of the
+    // two would carry the side walls along (their pivots follow the mid-height),
+    // and their friction drags the sample further that way, which the per-wall
+    // servo answers by moving both walls on: a feedback seen to run away (a
+    // 300-grain sample's walls at 0.24 m/s, 50 times the dilation rate, sigma_v
+    // 3% off at each wall, after 2% of shear).
+    bool hold_mid_height = true;
 };
 
 // Plain data (checkpointed as bytes).

@@ -14,6 +14,7 @@
 -- generation_relax_ended_by, porosity_generation, porosity_shear_start,
 -- shear_inertial_number_median) and biaxial.png (q and eps_v against eps_1).
 local sample = require("grainlab.sample")
+local paper = require("grainlab.paper")
 local biaxial = require("grainlab.biaxial")
 local measure = require("grainlab.measure")
 
@@ -51,14 +52,7 @@ local density, diameter = 2650, 1.75e-3
 
 local wall_t0 = grainlab.clock()
 local scene = grainlab.scene{local_damping = p.damping, threads = p.threads}
-local mu_r, label = 0, string.format("clumps, delta = %.2f", p.delta)
-if p.family == "disks" then
-    mu_r = p.mu_r >= 0 and p.mu_r or grainlab.equivalent_rolling_friction(p.delta)
-    label = string.format("disks, mu_r = %.4f%s, k_r = %g N m", mu_r,
-                          p.mu_r >= 0 and "" or string.format(" (equivalent of delta = %.2f)", p.delta), p.kr)
-end
-local grain = scene:material{density = density, kn = 5e8, ks = 2.5e8, friction = 0.5, rolling_friction = mu_r,
-                             rolling_stiffness = p.family == "disks" and p.kr or 0}
+local grain, mu_r, label = paper.grain_material(scene, {family = p.family, delta = p.delta, mu_r = p.mu_r, kr = p.kr})
 local stiff_wall = scene:material{kn = 5e8, ks = 2.5e8, friction = 0}
 local soft_wall = scene:material{kn = 5e7, ks = 2.5e7, friction = 0}
 local walls = scene:box{xmin = 0, ymin = 0, xmax = width, ymax = height, material = stiff_wall,

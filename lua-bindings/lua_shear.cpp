@@ -1,6 +1,6 @@
 // Lua side of the simple-shear cell and of the region measurements: convert,
 // call the core, push plain numbers.
-//   scene:shear_cell{bottom =, right =, top =, left =, omega =, ramp_time = 0} -> cell
+//   scene:shear_cell{bottom =, right =, top =, left =, omega =, ramp_time = 0, hold_mid_height = true} -> cell
 //   scene:shear_cells() -> {cell, ...} (after grainlab.restore)
 //   cell:gamma(), cell:phase(), cell:elapsed(), cell:omega(), cell:set_omega(w), cell:hold(bool)
 //   cell:geometry() -> {height =, width =, gamma =, area =, corners = {{x, y} x 4}}
@@ -44,6 +44,7 @@ int scene_shear_cell(lua_State* L) {
     d.left = wall_of(L, o, s, "left");
     d.omega = o.number("omega");
     d.ramp_time = o.number("ramp_time", 0.0);
+    d.hold_mid_height = o.boolean("hold_mid_height", true);
     o.done();
     push_handle(L, 1, kShearCellType, s.scene.add_shear_cell(d));
     return 1;

@@ -57,6 +57,7 @@ TEST(ShearCell, CornersFollowTheAnalyticPathAndTheCellStaysClosed) {
     ShearCellDef def;
     def.bottom = c.bottom, def.right = c.right, def.top = c.top, def.left = c.left;
     def.omega = w, def.ramp_time = t_ramp;
+    def.hold_mid_height = false;   // the pivots follow a moving mid-height
     const std::uint32_t k = c.scene.add_shear_cell(def);
     // The analytic phase: w t^2 / (2 t_r) during the ramp, w (t - t_r / 2) after.
     auto phase = [&](double t) { return t < t_ramp ? 0.5 * w * t * t / t_ramp : w * (t - 0.5 * t_ramp); };
@@ -121,7 +122,7 @@ TEST(ShearCell, BoundaryVelocityGradientIsTheCellsRate) {
     ShearCellDef def;
     def.bottom = c.bottom, def.right = c.right, def.top = c.top, def.left = c.left;
     def.omega = 2.0;
-    c.scene.add_shear_cell(def);
+    c.scene.add_shear_cell(def);   // hold_mid_height: the top's -1 mm/s becomes -0.5 and +0.5 at the bottom
     c.scene.step(5000);
     const double t = 5000 * set.dt, h = H + vt * t;
     const Tensor2 L = boundary_velocity_gradient(c.scene.shear_cell(0), c.scene.walls());
@@ -133,6 +134,11 @@ TEST(ShearCell, BoundaryVelocityGradientIsTheCellsRate) {
     EXPECT_NEAR(L.yy, vt / h, 1e-12);
     EXPECT_EQ(L.xx, 0.0);
     EXPECT_EQ(L.yx, 0.0);
+    const Wall& bottom = c.scene.walls()[c.scene.wall_index(c.bottom)];
+    EXPECT_DOUBLE_EQ(bottom.velocity.y, -0.5 * vt);
+    // The mid-height stays: the side walls' pivots do not move vertically.
+    // (to round-off of 5000 steps of 1e-19 m increments of the positions)
+    EXPECT_NEAR(c.scene.walls()[c.scene.wall_index(c.left)].pivot.y, 0.5 * H, 1e-13);
 }
 
 // A disk pressed onto a wall by a constant force F (rotation and x held)

@@ -11,6 +11,10 @@ add_test(NAME lua_outputs COMMAND grainlab ${lua_dir}/outputs.lua dir=${CMAKE_CU
 foreach(t servo stress_tensor strains generation protocol_library shear_cell)
   add_test(NAME lua_${t} COMMAND grainlab ${lua_dir}/${t}.lua WORKING_DIRECTORY ${lua_dir})
 endforeach()
+# The simple shear protocol: sigma_v held, theta_sigma's rotation, boundary vs
+# inner strain rate, restart mid-shear bit-identical (a few seconds).
+add_test(NAME lua_simple_shear_small COMMAND grainlab ${lua_dir}/simple_shear_small.lua
+         dir=${CMAKE_CURRENT_BINARY_DIR}/simple-shear-small WORKING_DIRECTORY ${lua_dir})
 # Runs the protocol twice in separate processes (bit-for-bit repeatability).
 add_test(NAME lua_biaxial_small COMMAND grainlab ${lua_dir}/biaxial_small.lua exe=${exe}
          out=${CMAKE_CURRENT_BINARY_DIR}/biaxial-small WORKING_DIRECTORY ${lua_dir})

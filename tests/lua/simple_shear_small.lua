@@ -1,0 +1,87 @@
+-- A small simple shear test through the protocol (grainlab.simple_shear), as
+-- examples/simple_shear.lua runs it: disks with rolling resistance in a square
+-- cell with frictional walls, anisotropic consolidation (1.2 / 0.8 MPa), shear
+-- at I = 1e-4. Checks, each against a number:
+--   1. after consolidation (frictionless walls) theta_sigma is 90 degrees: the
+--      major stress vertical (sigma_v > sigma_h), not 0 or -90. The Love-Weber
+--      tensor's shear part is the packing's residual (the walls' normal forces
+--      off their mid-points), which at 300 grains tilts theta by several
+--      degrees from seed to seed (82.5, 88.1, 92.3, 84.1 degrees seen): the
+--      tolerance here is 10 degrees; the issue's 2 degrees needs the full
+--      sample (the residual falls as 1/sqrt(N)), and the example records
+--      theta_sigma after consolidation in its results;
+--   2. sigma_v stays within 1% of its target after the first 1% of shear
+--      (the protocol watches it every step);
+--   3. under shear theta_sigma rotates from 90 towards 45: below 80 at gamma = 3%
+--      and above 40 (it approaches the strain rate's 45 from above);
+--   4. the boundary and the inner best-fit strain rates agree: the mean shear
+--      rate d_xy over the rows within 25%. They differ because the boundary's
+--      is the walls' imposed affine motion while the grains slip along the
+--      frictional walls and localise, and the fit sees the bodies' velocity
+--      fluctuations (averaged over each record interval);
+--   5. a restart mid-shear (checkpoint at gamma = 2%, the protocol's numbers in
+--      it) continued to 3% is bit-identical to the uninterrupted run (state hash).
+local p = grainlab.params{count = 300, dir = "simple-shear-small"}
+local check = require("check")
+local sample = require("grainlab.sample")
+local simple_shear = require("grainlab.simple_shear")
+
+os.execute("mkdir -p " .. string.format("%q", p.dir))
+local side = 0.12 * math.sqrt(p.count / 5148)
+local density, diameter = 2650, 1.75e-3
+local scene = grainlab.scene{local_damping = 0.7}
+local grain = scene:material{density = density, kn = 5e8, ks = 2.5e8, friction = 0.5,
+                             rolling_friction = grainlab.equivalent_rolling_friction(1.10), rolling_stiffness = 500}
+local wall = scene:material{kn = 5e8, ks = 2.5e8, friction = 0.5}
+local walls = scene:box{xmin = 0, ymin = 0, xmax = side, ymax = side, material = wall, extend = 0.25}
+sample.generate{scene = scene, material = grain, region = {0, 0, side, side}, count = p.count,
+                radius = {0.75e-3, 1.0e-3}, porosity = 0.14, seed = 1, quiet = true}
+local lateral, vertical, c = simple_shear.consolidate{scene = scene, walls = walls, wall_material = wall, quiet = true}
+local measure = require("grainlab.measure")
+local sxx, syy, sxy = scene:stress(measure.geometry(walls).area)
+local theta0 = grainlab.principal(sxx, syy, sxy)
+if theta0 < 0 then theta0 = theta0 + 180 end   -- 90 is the same line as -90
+print(string.format("consolidated (%s, %d steps): Love-Weber (%.4g, %.4g, %.4g) Pa, theta_sigma %.3f deg",
+                    c.ended_by, c.steps, sxx, syy, sxy, theta0))
+if math.abs(theta0 - 90) > 10 then error(string.format("theta_sigma after consolidation %.3f, want 90 +- 10", theta0)) end
+print("ok: theta_sigma after consolidation within 10 degrees of 90 (300 grains)")
+
+local run = simple_shear.start{scene = scene, walls = walls, lateral = lateral, vertical = vertical,
+                               inertial_number = 1e-4, diameter = diameter, density = density, ramp_gamma = 0.002}
+local rows1, r1 = simple_shear.advance(run, {final_gamma = 0.02, quiet = true})
+local file = p.dir .. "/mid_shear.h5"
+scene:checkpoint(file, simple_shear.state(run))
+local rows2, r2 = simple_shear.advance(run, {final_gamma = 0.03, quiet = true})
+local hash = scene:state_hash()
+
+print(string.format("sigma_v: largest deviation after gamma = 1%%: %.3f%% (at gamma %.4f)", 100 * r2.max_deviation,
+                    r2.max_deviation_gamma))
+local worst = math.max(r1.max_deviation, r2.max_deviation)
+if not (worst < 0.01) then error(string.format("sigma_v left its target by %.3f%% after gamma = 1%%", 100 * worst)) end
+print("ok: sigma_v within 1% after the first 1% of shear")
+
+local last = rows2[#rows2]
+print(string.format("theta_sigma at gamma = %.4f: %.2f deg (strain rate %.2f, boundary %.2f)", last.gamma,
+                    last.theta_sigma, last.theta_strain_rate, last.theta_strain_rate_boundary))
+if not (last.theta_sigma < 80 and last.theta_sigma > 40) then
+    error(string.format("theta_sigma %.2f at gamma 3%%: want it rotated from 90 towards 45 (40..80)", last.theta_sigma))
+end
+print("ok: theta_sigma rotates towards 45 under shear")
+
+local inner, boundary = 0, 0
+for _, rows in ipairs{rows1, rows2} do
+    for _, row in ipairs(rows) do
+        if row.gamma > 0.005 then inner, boundary = inner + row.rate_xy, boundary + row.rate_b_xy end
+    end
+end
+check.near(inner, boundary, 0.25, "inner best-fit shear rate / boundary shear rate (sums over the rows)")
+
+local restored, numbers = grainlab.restore(file)
+local again = simple_shear.resume(restored, numbers)
+simple_shear.advance(again, {final_gamma = 0.03, quiet = true})
+if restored:state_hash() ~= hash then
+    error(string.format("restart mid-shear differs: %s vs %s", restored:state_hash(), hash))
+end
+print(string.format("ok: restart at gamma = 2%% continued to 3%% is bit-identical (hash %s, step %d)", hash,
+                    restored:steps()))
+print("simple_shear_small: ok")
