@@ -42,7 +42,9 @@ def main(argv):
             g = h["gamma"][:] * 100
             label = label_of(path, f.attrs)
             ax_t.plot(g, h["theta_sigma"][:], color=color, label=label + ": theta_sigma")
-            ax_t.plot(g, h["theta_strain_rate"][:], color=color, ls="--", lw=0.8,
+            # Before the shear starts (w ramped from 0) the strain rate has no direction.
+            shearing = h["gamma_rate"][:] > 0
+            ax_t.plot(g[shearing], h["theta_strain_rate"][:][shearing], color=color, ls="--", lw=0.8,
                       label=label + ": theta_strain_rate")
             ax_r.plot(g, h["stress_ratio"][:], color=color, label=label)
             ax_v.plot(g, h["eps_v"][:] * 100, color=color)

@@ -341,7 +341,9 @@ function simple_shear.state(run)
 end
 
 -- A run continued on a restored scene: the walls, servos and cell from the
--- scene, the rest from the checkpoint's numbers.
+-- scene, the rest from the checkpoint's numbers. It assumes the scene's first
+-- four walls are the cell's, in scene:box's order (bottom, right, top, left),
+-- and its first shear cell is the run's.
 function simple_shear.resume(scene, numbers)
     local all = scene:walls()
     local walls = {}
