@@ -40,8 +40,8 @@
 --   transient_strain on: if it leaves the confining stress by more than
 --   stress_tolerance (relative) the protocol warns once and the report says
 --   so. The largest deviation is the servo's own, over every step
---   (servo:max_error); the strain where it happened is from the checks
---   (every 10 steps).
+--   (servo:max_error), and the rows'; the strain where it happened is from
+--   the checks (every 50 steps, 10 during the ramp) and the rows.
 --   Returns rows, the strain rate, and a report {confining_held,
 --   sigma2_max_deviation, sigma2_max_deviation_strain, inertial_number_median,
 --   lateral_max_speed, ramp_strain, steps}.
@@ -338,21 +338,28 @@ function biaxial.shear(opts)
         -- axial strain at its end is ramp_strain.
         local ramping, t0, t_ramp = o.ramp_strain > 0, scene:time(), 2 * o.ramp_strain / rate
         rows[1] = m:now()
-        scene:run{steps = 10 * expected + 1000, check_every = 10,
-                  ["until"] = function()
-                      local snap = m:now()
-                      if ramping then
-                          local f = math.min(1, (scene:time() - t0) / t_ramp)
-                          platens(rate * f)
-                          ramping = f < 1
-                      end
-                      watch(snap)
-                      return snap.eps1 >= o.final_strain
-                  end,
-                  progress = function()
-                      local s = m:now()
-                      return s.eps1 / o.final_strain, string.format("eps1 %.2f%%  q %.3g MPa", 100 * s.eps1, s.q / 1e6)
-                  end}
+        local function progress()
+            local snap = m:now()
+            return snap.eps1 / o.final_strain, string.format("eps1 %.2f%%  q %.3g MPa", 100 * snap.eps1, snap.q / 1e6)
+        end
+        local limit = 10 * expected + 1000
+        if ramping then
+            -- The ramp's speed is set every 10 steps (a staircase 10 steps fine).
+            limit = limit - scene:run{steps = limit, check_every = 10, progress = progress, ["until"] = function()
+                local snap = m:now()
+                local f = math.min(1, (scene:time() - t0) / t_ramp)
+                platens(rate * f)
+                watch(snap)
+                return f >= 1 or snap.eps1 >= o.final_strain
+            end}
+        end
+        -- At full speed the stop test runs every 50 steps; sigma_2 is watched
+        -- every step by the servo (below).
+        scene:run{steps = limit, check_every = 50, progress = progress, ["until"] = function()
+            local snap = m:now()
+            watch(snap)
+            return snap.eps1 >= o.final_strain
+        end}
         rows[#rows + 1] = m:now()
         scene:cancel(recorder)
         -- Between the checks: the servo's own largest error of sigma_2, every

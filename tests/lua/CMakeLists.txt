@@ -74,7 +74,8 @@ expect(dt_warning_below dt_warning.lua "dt=1e-6" 0 "dt_warning: stepped" "absent
 add_test(NAME lua_biaxial_protocol COMMAND grainlab ${lua_dir}/biaxial_protocol.lua dir=${CMAKE_CURRENT_BINARY_DIR}
          WORKING_DIRECTORY ${lua_dir})
 add_test(NAME lua_biaxial_example COMMAND grainlab ${lua_dir}/biaxial_example.lua exe=${exe}
-         example=${PROJECT_SOURCE_DIR}/examples/biaxial.lua out=${CMAKE_CURRENT_BINARY_DIR}/biaxial-example)
+         example=${PROJECT_SOURCE_DIR}/examples/biaxial.lua out=${CMAKE_CURRENT_BINARY_DIR}/biaxial-example
+         WORKING_DIRECTORY ${lua_dir})
 expect(biaxial_sigma2_warning ../../examples/biaxial.lua
        "count=300 inertial_number=1e-3 final_strain=0.02 frames=1 tolerance=1e-4 out=${CMAKE_CURRENT_BINARY_DIR}/biaxial-warn"
        ok "biaxial.shear: warning: sigma_2 = .* off the confining stress")

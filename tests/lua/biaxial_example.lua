@@ -11,23 +11,9 @@ local output = pipe:read("a")
 if not pipe:close() then error("the example failed: " .. cmd .. "\n" .. output) end
 local file = p.out .. "/history.h5"
 
-local function attribute(name)
-    local dump = assert(io.popen(string.format("h5dump -m %%.17g -a /%s %q 2>&1", name, file))):read("a")
-    local text = dump:match('%(0%):%s*"([^"]*)"')
-    if text then return text end
-    local number = dump:match("%(0%):%s*([-%d%.eE+]+)")
-    if not number then error("no attribute " .. name .. " in " .. file .. ":\n" .. dump) end
-    return tonumber(number)
-end
-local function column(name)
-    local dump = assert(io.popen(string.format("h5dump -m %%.17g -d /history/%s %q 2>&1", name, file))):read("a")
-    local values = {}
-    for line in (dump:match("DATA%s*{(.*)}") or ""):gmatch("%(%d+%):%s*([^\n]+)") do
-        for x in line:gmatch("[-%d%.eE+]+") do values[#values + 1] = tonumber(x) end
-    end
-    if #values == 0 then error("no column " .. name .. " in " .. file) end
-    return values
-end
+local h5 = require("h5read")
+local function attribute(name) return h5.attribute(file, name) end
+local function column(name) return h5.column(file, name) end
 local function want(cond, text) if not cond then error(text, 2) end print("ok: " .. text) end
 
 local confining = attribute("confining")

@@ -153,7 +153,7 @@ if part("ramp") then
     -- 0.01 / rate; a linear ramp over 2 ramp_strain / rate reaches ramp_strain
     -- at its end, so 1% takes ramp_strain / rate longer. The ramp's speed is
     -- updated every 10 steps (a lag of at most 10 steps), and the stop test
-    -- runs every 10 steps: within 20 steps.
+    -- runs every 50 steps after it: within 60 steps.
     local function run(ramp)
         local scene = grainlab.scene{dt = 1e-6}
         local m = scene:material{kn = 5e8, ks = 2.5e8, friction = 0}
@@ -168,8 +168,8 @@ if part("ramp") then
     end
     local plain, ramped = run(0), run(0.004)
     local extra = ramped - plain
-    want(math.abs(extra - 0.004 / 2 / 1e-6) <= 20,
-         string.format("ramp: over 0.4%% strain at 2/s, 1%% takes %d steps more than without (%d expected, +- 20)",
+    want(math.abs(extra - 0.004 / 2 / 1e-6) <= 60,
+         string.format("ramp: over 0.4%% strain at 2/s, 1%% takes %d steps more than without (%d expected, +- 60)",
                        extra, 2000))
 end
 

@@ -116,16 +116,8 @@ for _, name in ipairs{"eps1", "eps2", "epsv", "q", "p", "porosity", "inertial_nu
         error("history " .. history .. " lacks the dataset " .. name .. ":\n" .. header)
     end
 end
-local function column(name)
-    local cmd = "h5dump -m %.17g -d /history/" .. name .. " " .. string.format("%q", history) .. " 2>&1"
-    local dump = assert(io.popen(cmd)):read("a")
-    local values = {}
-    for line in (dump:match("DATA%s*{(.*)}") or ""):gmatch("%(%d+%):%s*([^\n]+)") do
-        for x in line:gmatch("[-%d%.eE+]+") do values[#values + 1] = tonumber(x) end
-    end
-    if #values == 0 then error("no values in " .. cmd .. ":\n" .. dump) end
-    return values
-end
+local h5 = require("h5read")
+local function column(name) return h5.column(history, name) end
 -- The history observer starts with the shear and samples every 250 steps, as
 -- the rows do, and once more at close unless the last step was a sampled one
 -- (the rows then end with that state twice): the same states, to the bit.

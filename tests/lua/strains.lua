@@ -74,10 +74,10 @@ do
                                strain_rate = rate, final_strain = 0.01, diameter = 1.75e-3, density = 2650,
                                record_every = every, max_speed = v_lateral, quiet = true}
     local steps = scene:steps() - first
-    -- The run stops at the first check (every 10 steps) with eps1 >= 1%, reached
-    -- at 0.01 / (rate dt) = 500 steps: the check at 500, or at 510 if the
+    -- The run stops at the first check (every 50 steps) with eps1 >= 1%, reached
+    -- at 0.01 / (rate dt) = 500 steps: the check at 500, or at 550 if the
     -- rounded eps1 falls just short of 0.01 there.
-    if steps ~= 500 and steps ~= 510 then error("shear took " .. steps .. " steps, want 500 or 510") end
+    if steps ~= 500 and steps ~= 550 then error("shear took " .. steps .. " steps, want 500 or 550") end
     -- rows[1] before the first step, then every `every` steps, then the last state.
     if #rows ~= 2 + steps // every then error("recorded " .. #rows .. " rows, want " .. 2 + steps // every) end
     for k, row in ipairs(rows) do
