@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -80,7 +81,17 @@ struct ContactInfo {
     Vec2 from, to;               // centre of a; centre of b or the point on the wall
     double fn, fs;               // elastic normal force (>= 0), shear force
     double kn, ks;               // the pair's (series) stiffnesses
+    double overlap;              // > 0
+    double rolling;              // rolling resistance torque on a (0 without rolling resistance)
+    bool sliding;                // |fs| at the Coulomb limit (see kSlidingFraction)
 };
+
+// A contact counts as sliding when |fs| >= kSlidingFraction mu fn. The stored
+// shear force of a contact that slid in the last step is mu times the normal
+// force of that step's positions, while fn here is that of the positions
+// now; in quasi-static loading the two differ by ~1e-4 relative per step, so
+// an exact test would miss loading contacts that slide.
+constexpr double kSlidingFraction = 1.0 - 1e-3;
 
 struct ContactCounts {
     std::size_t disk_disk = 0, disk_wall = 0;
@@ -250,8 +261,10 @@ void Scene::for_each_contact(Visit&& visit) const {
         if (overlap <= 0) continue;
         const Vec2 n = (1.0 / d) * (cb - ca);
         const auto& pm = materials_.pair(a.mat, b.mat);
-        visit(ContactInfo{disks_.id[p.i], disks_.id[p.j], ca + (a.r - 0.5 * overlap) * n, n, ca, cb, pm.kn * overlap,
-                          disk_pairs_.shear.empty() ? 0.0 : disk_pairs_.shear[k], pm.kn, pm.ks});
+        const double fn = pm.kn * overlap, fs = disk_pairs_.shear.empty() ? 0.0 : disk_pairs_.shear[k];
+        visit(ContactInfo{disks_.id[p.i], disks_.id[p.j], ca + (a.r - 0.5 * overlap) * n, n, ca, cb, fn, fs, pm.kn,
+                          pm.ks, overlap, disk_pairs_.rolling.empty() ? 0.0 : disk_pairs_.rolling[k],
+                          pm.friction > 0 && std::fabs(fs) >= kSlidingFraction * pm.friction * fn});
     }
     for (std::size_t k = 0; k < wall_pairs_.size(); ++k) {
         const WallPair& p = wall_pairs_.pairs[k];
@@ -265,8 +278,10 @@ void Scene::for_each_contact(Visit&& visit) const {
         if (duplicate_at_joint(walls_, p.wall, q, ca, a.r)) continue;
         const Vec2 n = (1.0 / d) * (q - ca);
         const auto& pm = materials_.pair(a.mat, w.mat);
-        visit(ContactInfo{disks_.id[p.disk], -1 - std::int64_t(w.id), ca + (a.r - 0.5 * overlap) * n, n, ca, q,
-                          pm.kn * overlap, wall_pairs_.shear.empty() ? 0.0 : wall_pairs_.shear[k], pm.kn, pm.ks});
+        const double fn = pm.kn * overlap, fs = wall_pairs_.shear.empty() ? 0.0 : wall_pairs_.shear[k];
+        visit(ContactInfo{disks_.id[p.disk], -1 - std::int64_t(w.id), ca + (a.r - 0.5 * overlap) * n, n, ca, q, fn,
+                          fs, pm.kn, pm.ks, overlap, wall_pairs_.rolling.empty() ? 0.0 : wall_pairs_.rolling[k],
+                          pm.friction > 0 && std::fabs(fs) >= kSlidingFraction * pm.friction * fn});
     }
 }
 

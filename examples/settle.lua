@@ -16,7 +16,7 @@ local p = grainlab.params{
     damping_ratio = 0.3,
     damping = 0.0,      -- local damping coefficient
     out = "out/settle", -- output folder
-    frames = 40,        -- number of VTK frames over the run (about)
+    frames = 40,        -- VTK frames: the start, frames - 2 over the fall, the bed at rest
     rest = 1e-4,        -- stop when the kinetic energy per disk is below this fraction of m g d
     max_steps = 400000,
 }
@@ -38,7 +38,18 @@ local rest_energy = p.rest * mean_mass * 9.81 * 1.75e-3 * placed
 
 local dt = scene:dt()
 local fall_steps = math.floor(math.sqrt(2 * p.height / 9.81) / dt)
-scene:vtk{dir = p.out, name = "settle", every = math.max(1, fall_steps // (p.frames // 2))}
+-- The run's length is known only when the bed comes to rest, so frames are
+-- spread over the fall (callbacks) and the last one is the bed at rest (close).
+if p.frames < 2 then error("settle: frames must be >= 2 (the start and the bed at rest), got " .. p.frames) end
+scene:vtk{dir = p.out, name = "settle", every = 0}     -- frame 0 now, the others on request
+local frame_every = math.max(1, fall_steps // (p.frames - 1))
+local fall_frames = 0
+scene:every(frame_every, function()
+    if fall_frames < p.frames - 2 then
+        scene:frame()
+        fall_frames = fall_frames + 1
+    end
+end)
 scene:history{file = p.out .. "/history.h5", every = 200}
 
 print(string.format("settle: %d disks in a %.0f x %.0f mm box, dt = %.3g s", placed,

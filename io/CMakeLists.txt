@@ -25,6 +25,7 @@ add_library(grainlab_io STATIC
   vtk_series.cpp
   vtk_writer_thread.cpp
   hdf5_history.cpp
+  sha256.cpp
   checkpoint_file.cpp
 )
 # The repository root, so that users write #include "io/vtk_series.hpp".

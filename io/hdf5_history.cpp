@@ -1,5 +1,6 @@
 #include "io/hdf5_history.hpp"
 
+#include <cmath>
 #include <exception>
 #include <map>
 #include <set>
@@ -23,13 +24,14 @@ using hdf5::QuietErrors;
 // chunk index small for long runs without making short files large.
 constexpr hsize_t kChunkRows = 1024;
 
-using Value = std::variant<double, std::string>;
-using Attributes = std::vector<std::pair<std::string, Value>>;
+using Value = AttributeValue;
+using Attributes = AttributeList;
 
-void validate_columns(const std::vector<std::string>& columns) {
+void validate_columns(const std::vector<HistoryColumnSpec>& columns) {
     if (columns.empty()) throw std::invalid_argument("Hdf5History: at least one column is needed");
     std::set<std::string> seen;
-    for (const auto& name : columns) {
+    for (const auto& column : columns) {
+        const std::string& name = column.name;
         if (name.empty() || name == "." || name.find('/') != std::string::npos)
             throw std::invalid_argument("Hdf5History: column name '" + name +
                                         "' is not a valid HDF5 name (empty, '.' or has '/')");
@@ -75,11 +77,17 @@ void store_attributes(const std::string& path, const Attributes& attributes) {
     check(file.reset(), path, "close the file");
 }
 
+std::vector<HistoryColumnSpec> plain_columns(std::vector<std::string> names) {
+    std::vector<HistoryColumnSpec> out;
+    for (auto& name : names) out.push_back({std::move(name), "", "", false});
+    return out;
+}
+
 }  // namespace
 
 struct Hdf5History::Impl {
     std::string path;
-    std::vector<std::string> columns;
+    std::vector<HistoryColumnSpec> columns;
     Id file;
     std::vector<Id> datasets;                  // one per column
     std::vector<std::vector<double>> pending;  // unwritten rows, one vector per column
@@ -98,7 +106,7 @@ struct Hdf5History::Impl {
         if (count == 0) return;
         const hsize_t total = written + count;
         for (std::size_t c = 0; c < columns.size(); ++c) {
-            const std::string action = "append to column '" + columns[c] + "'";
+            const std::string action = "append to column '" + columns[c].name + "'";
             const hid_t dataset = datasets[c].get();
             check(H5Dset_extent(dataset, &total), path, action);
             Id file_space(check(H5Dget_space(dataset), path, action), H5Sclose);
@@ -118,6 +126,9 @@ struct Hdf5History::Impl {
 };
 
 Hdf5History::Hdf5History(std::string path, std::vector<std::string> columns)
+    : Hdf5History(std::move(path), plain_columns(std::move(columns)), {}) {}
+
+Hdf5History::Hdf5History(std::string path, std::vector<HistoryColumnSpec> columns, const AttributeList& root)
     : impl_(std::make_unique<Impl>()) {
     validate_columns(columns);
     QuietErrors quiet;
@@ -143,13 +154,22 @@ Hdf5History::Hdf5History(std::string path, std::vector<std::string> columns)
         Id space(check(H5Screate_simple(1, &empty, &unlimited), s.path, action), H5Sclose);
         Id layout(check(H5Pcreate(H5P_DATASET_CREATE), s.path, action), H5Pclose);
         check(H5Pset_chunk(layout.get(), 1, &kChunkRows), s.path, action);
-        for (const auto& name : s.columns) {
+        for (const auto& column : s.columns) {
+            // Rows arrive as doubles; HDF5 converts them to the file's type on write.
+            const hid_t type = column.integer ? H5T_STD_I64LE : H5T_IEEE_F64LE;
             s.datasets.emplace_back(
-                check(H5Dcreate2(group.get(), name.c_str(), H5T_IEEE_F64LE, space.get(),
+                check(H5Dcreate2(group.get(), column.name.c_str(), type, space.get(),
                                  H5P_DEFAULT, layout.get(), H5P_DEFAULT),
                       s.path, action),
                 H5Dclose);
+            // Attributes cannot be created in SWMR mode: now or never.
+            if (!column.units.empty())
+                write_attribute(s.datasets.back().get(), "units", column.units, s.path);
+            if (!column.description.empty())
+                write_attribute(s.datasets.back().get(), "description", column.description, s.path);
         }
+        Id top(check(H5Gopen2(s.file.get(), "/", H5P_DEFAULT), s.path, "open the root group"), H5Gclose);
+        for (const auto& [name, value] : root) write_attribute(top.get(), name, value, s.path);
     }  // only datasets may stay open across H5Fstart_swmr_write
     check(H5Fstart_swmr_write(s.file.get()), s.path, "start SWMR writing");
 }
@@ -172,6 +192,10 @@ void Hdf5History::append(const std::vector<double>& row) {
         throw std::invalid_argument("Hdf5History::append: row has " + std::to_string(row.size()) +
                                     " values but '" + s.path + "' has " +
                                     std::to_string(s.columns.size()) + " columns");
+    for (std::size_t c = 0; c < row.size(); ++c)
+        if (s.columns[c].integer && row[c] != std::trunc(row[c]))
+            throw std::invalid_argument("Hdf5History::append: column '" + s.columns[c].name +
+                                        "' holds integers, got " + std::to_string(row[c]));
     for (std::size_t c = 0; c < row.size(); ++c) s.pending[c].push_back(row[c]);
     if (s.pending.front().size() >= kBufferRows) flush();
 }

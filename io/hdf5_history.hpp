@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <variant>
 #include <vector>
 
 namespace grainlab::io {
@@ -24,8 +25,24 @@ namespace grainlab::io {
 // the file read-write and writes them. A killed run therefore keeps its
 // rows but loses its attributes.
 //
+// Columns may carry a `units` and a `description` attribute (written with
+// the dataset, so a killed run keeps them), and a column may be stored as
+// 64-bit integers (the step number: exact, and an integer to every reader).
+// Root attributes given at construction are written before SWMR starts, so
+// a killed run keeps those too (the provenance of the file).
+//
 // Every HDF5 failure becomes a std::runtime_error naming the file. Not
 // thread-safe (neither is the serial HDF5 library).
+using AttributeValue = std::variant<double, std::string>;
+using AttributeList = std::vector<std::pair<std::string, AttributeValue>>;
+
+struct HistoryColumnSpec {
+    std::string name;
+    std::string units;        // SI, "1" for a pure number; "" writes no attribute
+    std::string description;  // one line; "" writes no attribute
+    bool integer = false;     // stored as int64 (values must be whole numbers)
+};
+
 class Hdf5History {
 public:
     // Rows are kept in memory and written in blocks of this many.
@@ -34,6 +51,7 @@ public:
     // Creates (truncates) the file. Column names must be unique, non-empty,
     // and not contain '/' or be "." (std::invalid_argument otherwise).
     Hdf5History(std::string path, std::vector<std::string> columns);
+    Hdf5History(std::string path, std::vector<HistoryColumnSpec> columns, const AttributeList& root);
     ~Hdf5History();  // calls close(), swallowing any error
     // Movable (a moved-from history acts as closed). Not move-assignable:
     // that would have to close the target file and could not report errors.

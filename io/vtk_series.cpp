@@ -26,6 +26,7 @@
 #include <vtkPolyData.h>
 #include <vtkSMPTools.h>
 #include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
 #include <vtkTypeInt64Array.h>
 #include <vtkXMLPolyDataWriter.h>
 
@@ -215,9 +216,14 @@ vtkSmartPointer<vtkCellArray> consecutive_cells(std::size_t count, vtkIdType siz
 
 // "TimeValue" is the field ParaView reads as a file's time when the file is
 // opened on its own, without the .pvd.
-void stamp(vtkPolyData* data, std::int64_t step, double time) {
+void stamp(vtkPolyData* data, std::int64_t step, double time, const std::string& phase) {
     data->GetFieldData()->AddArray(scalars("TimeValue", {time}));
     data->GetFieldData()->AddArray(integers("step", {step}));
+    if (phase.empty()) return;
+    auto label = vtkSmartPointer<vtkStringArray>::New();
+    label->SetName("phase");
+    label->InsertNextValue(phase);
+    data->GetFieldData()->AddArray(label);
 }
 
 vtkSmartPointer<vtkPolyData> particles_data(const DiskFrame& d) {
@@ -363,7 +369,7 @@ std::string VtkSeries::frame_file(const char* part, std::size_t index) const {
 
 void VtkSeries::write(std::int64_t step, double time, const DiskFrame& disks,
                       const WallFrame& walls, const ContactFrame& contacts,
-                      const ClumpFrame* clumps) {
+                      const ClumpFrame* clumps, const std::string& phase) {
     if (!std::isfinite(time))
         throw std::invalid_argument("VtkSeries::write: time must be finite, got " + exact(time));
     validate(disks);
@@ -375,7 +381,7 @@ void VtkSeries::write(std::int64_t step, double time, const DiskFrame& disks,
                                                        contacts_data(contacts)};
     if (clumps) parts.push_back(clumps_data(*clumps));
     for (std::size_t p = 0; p < parts.size(); ++p) {
-        stamp(parts[p], step, time);
+        stamp(parts[p], step, time, phase);
         write_polydata(parts[p], directory_ / frame_file(kParts[p], index), compression_);
     }
 

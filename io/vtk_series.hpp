@@ -48,9 +48,12 @@ public:
     // its index.
     // `clumps` (optional) adds D/B_clumps_<k>.vtp, part 3: a vertex per clump
     // centroid with point data angle, orientation, radius, velocity, angular_velocity, id.
+    // `phase` (optional) names the part of the run the frame belongs to
+    // (e.g. "consolidation", "shear"): field data `phase` (a string) in every
+    // part of the frame, beside `TimeValue` and `step`.
     void write(std::int64_t step, double time, const DiskFrame& disks,
                const WallFrame& walls, const ContactFrame& contacts,
-               const ClumpFrame* clumps = nullptr);
+               const ClumpFrame* clumps = nullptr, const std::string& phase = "");
 
     std::size_t frames() const { return times_.size(); }
     const std::filesystem::path& directory() const { return directory_; }

@@ -29,10 +29,11 @@ void VtkWriterThread::wait_idle(std::unique_lock<std::mutex>& lock) {
 }
 
 void VtkWriterThread::write(std::int64_t step, double time, DiskFrame disks, WallFrame walls,
-                            ContactFrame contacts, std::optional<ClumpFrame> clumps) {
+                            ContactFrame contacts, std::optional<ClumpFrame> clumps, std::string phase) {
     std::unique_lock<std::mutex> lock(mutex_);
     wait_idle(lock);
-    pending_ = Frame{step, time, std::move(disks), std::move(walls), std::move(contacts), std::move(clumps)};
+    pending_ = Frame{step,           time, std::move(disks), std::move(walls), std::move(contacts), std::move(clumps),
+                     std::move(phase)};
     lock.unlock();
     changed_.notify_all();
 }
@@ -54,7 +55,7 @@ void VtkWriterThread::work() {
         std::exception_ptr failure;
         try {
             series_.write(frame.step, frame.time, frame.disks, frame.walls, frame.contacts,
-                          frame.clumps ? &*frame.clumps : nullptr);
+                          frame.clumps ? &*frame.clumps : nullptr, frame.phase);
         } catch (...) {
             failure = std::current_exception();
         }

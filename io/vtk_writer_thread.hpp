@@ -29,8 +29,9 @@ public:
     VtkWriterThread(const VtkWriterThread&) = delete;
     VtkWriterThread& operator=(const VtkWriterThread&) = delete;
 
+    // `phase` labels the frame (VtkSeries::write); "" for none.
     void write(std::int64_t step, double time, DiskFrame disks, WallFrame walls, ContactFrame contacts,
-               std::optional<ClumpFrame> clumps);
+               std::optional<ClumpFrame> clumps, std::string phase = "");
     // Waits until the frame in flight is on disk; rethrows its failure.
     void finish();
 
@@ -42,6 +43,7 @@ private:
         WallFrame walls;
         ContactFrame contacts;
         std::optional<ClumpFrame> clumps;
+        std::string phase;
     };
     void work();
     void wait_idle(std::unique_lock<std::mutex>& lock);

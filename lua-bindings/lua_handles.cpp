@@ -277,10 +277,23 @@ int clump_inertia(lua_State* L) {
     return 1;
 }
 
+// clump:members() -> {{x =, y =, radius =}, ...}: the member disks now (#: their count).
 int clump_members(lua_State* L) {
     std::size_t k = 0;
     const ClumpStore& c = clump_view(L, "clump:members", k);
-    lua_pushinteger(L, lua_Integer(c.first[k + 1] - c.first[k]));
+    const DiskStore& d = check_handle(L, 1, kClumpType, "clump:members").session->scene.disks();
+    lua_createtable(L, int(c.first[k + 1] - c.first[k]), 0);
+    for (std::uint32_t m = c.first[k]; m < c.first[k + 1]; ++m) {
+        const DiskKin& q = d.kin[c.member_row[m]];
+        lua_createtable(L, 0, 3);
+        lua_pushnumber(L, q.x);
+        lua_setfield(L, -2, "x");
+        lua_pushnumber(L, q.y);
+        lua_setfield(L, -2, "y");
+        lua_pushnumber(L, q.r);
+        lua_setfield(L, -2, "radius");
+        lua_rawseti(L, -2, lua_Integer(m - c.first[k] + 1));
+    }
     return 1;
 }
 

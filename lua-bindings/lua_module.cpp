@@ -9,6 +9,7 @@
 #include "lua-bindings/lua_shear.hpp"
 #include "lua-bindings/lua_types.hpp"
 #include "lua-bindings/lua_util.hpp"
+#include "lua-bindings/provenance.hpp"
 
 #ifndef GRAINLAB_SCRIPTS_DIR
 #define GRAINLAB_SCRIPTS_DIR "scripts"
@@ -76,6 +77,7 @@ int params(lua_State* L) {
     }
     lua_pushboolean(L, 1);
     lua_rawsetp(L, LUA_REGISTRYINDEX, &kCliUsedKey);
+    record_params(L, 3);   // for the provenance of the outputs
     lua_pushvalue(L, 3);
     return 1;
 }

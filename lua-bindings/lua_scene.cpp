@@ -584,7 +584,9 @@ int scene_cancel(lua_State* L) {
     raise(L, "scene:cancel: no callback with token " + std::to_string(token));
 }
 
-// scene:vtk{dir = "out", name = "run", every = 1000, compress = "lz4" | "zlib" | "none"}
+// scene:vtk{dir = "out", name = "run", every = 1000, compress = "lz4" | "zlib" | "none",
+//            phase = function() return "shear" end}
+// every = 0: frames only now, at scene:frame() and at scene:close().
 int scene_vtk(lua_State* L) {
     Session& s = self_outputs(L, "scene:vtk");
     Options o(L, 2, "scene:vtk");
@@ -592,19 +594,47 @@ int scene_vtk(lua_State* L) {
     const std::string name = o.string("name", "grainlab");
     const std::int64_t every = o.integer("every", 1000);
     const std::string compress = o.string("compress", "lz4");
+    const int phase_type = o.push("phase");
+    if (phase_type != LUA_TNIL && phase_type != LUA_TFUNCTION)
+        raise(L, std::string("scene:vtk: phase must be a function returning a string, got ") + lua_typename(L, phase_type));
+    // Released again if anything below raises; the observer owns it once made.
+    struct Ref {
+        lua_State* L;
+        int ref;
+        ~Ref() { if (ref != LUA_NOREF) luaL_unref(L, LUA_REGISTRYINDEX, ref); }
+    } guard{L, phase_type == LUA_TFUNCTION ? luaL_ref(L, LUA_REGISTRYINDEX) : (lua_pop(L, 1), LUA_NOREF)};
     o.done();
-    require(every > 0, "scene:vtk", "every", "> 0", every);
+    require(every >= 0, "scene:vtk", "every", ">= 0", every);
     io::VtkCompression compression = io::VtkCompression::lz4;
     if (compress == "zlib") compression = io::VtkCompression::zlib;
     else if (compress == "none") compression = io::VtkCompression::none;
     else if (compress != "lz4") raise(L, "scene:vtk: compress must be \"lz4\", \"zlib\" or \"none\", got \"" + compress + "\"");
-    auto obs = std::make_unique<VtkObserver>(std::uint64_t(every), dir, name, compression);
+    // "Never" as a period that cannot overflow the next-step sums.
+    const std::uint64_t period = every > 0 ? std::uint64_t(every) : std::uint64_t(1) << 62;
+    auto obs = std::make_unique<VtkObserver>(period, dir, name, compression, main_thread(L), guard.ref);
+    guard.ref = LUA_NOREF;
     obs->next = s.scene.steps();
     s.observers.push_back(std::move(obs));
     return 0;
 }
 
-// scene:history{file = "out/run.h5", every = 100, columns = {name = function, ...}}
+// A script column: a function, or {value = function, units = "Pa", description = "..."}.
+// Pushes nothing; fills `column` (its function left on the stack for luaL_ref).
+void script_column(lua_State* L, HistoryColumn& column) {
+    if (lua_type(L, -1) == LUA_TFUNCTION) return;
+    const std::string where = "scene:history: column '" + column.name + "'";
+    if (lua_type(L, -1) != LUA_TTABLE)
+        raise(L, where + " must be a function or a table {value = function, units =, description =}, got " +
+                     luaL_typename(L, -1));
+    Options o(L, lua_gettop(L), where.c_str());
+    column.units = o.string("units", "");
+    column.description = o.string("description", "");
+    if (o.push("value") != LUA_TFUNCTION) raise(L, where + ": value must be a function");
+    o.done();
+    lua_replace(L, -2);   // the function in place of the table
+}
+
+// scene:history{file = "out/run.h5", every = 100, columns = {name = function or {value =, units =, description =}, ...}}
 int scene_history(lua_State* L) {
     Session& s = self_outputs(L, "scene:history");
     Options o(L, 2, "scene:history");
@@ -627,8 +657,8 @@ int scene_history(lua_State* L) {
         std::vector<std::string> names;
         lua_pushnil(L);
         while (lua_next(L, -2) != 0) {
-            if (lua_type(L, -2) != LUA_TSTRING || lua_type(L, -1) != LUA_TFUNCTION)
-                raise(L, "scene:history: columns must map names to functions");
+            if (lua_type(L, -2) != LUA_TSTRING)
+                raise(L, "scene:history: columns must map names to functions or column tables");
             names.push_back(lua_tostring(L, -2));
             lua_pop(L, 1);
         }
@@ -637,7 +667,11 @@ int scene_history(lua_State* L) {
             for (const auto& c : columns)
                 if (c.name == n) raise(L, "scene:history: column '" + n + "' is built in");
             lua_getfield(L, -1, n.c_str());
-            columns.push_back({n, nullptr, luaL_ref(L, LUA_REGISTRYINDEX)});
+            HistoryColumn column;
+            column.name = n;
+            script_column(L, column);
+            column.lua_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+            columns.push_back(std::move(column));
             refs.refs.push_back(columns.back().lua_ref);
         }
     }
@@ -730,6 +764,38 @@ int scene_energy(lua_State* L) {
     return 1;
 }
 
+void set_number(lua_State* L, const char* key, double value) {
+    lua_pushnumber(L, value);
+    lua_setfield(L, -2, key);
+}
+
+// scene:contacts() -> {{a =, b = or wall =, x =, y =, nx =, ny =, fn =, fs =, overlap =,
+// rolling =, sliding =}, ...}: every contact now, in the order scene:stress sums them.
+int scene_contacts(lua_State* L) {
+    const Scene& scene = self(L, "scene:contacts").scene;
+    lua_createtable(L, int(scene.contact_count()), 0);
+    lua_Integer k = 0;
+    scene.for_each_contact([&](const ContactInfo& c) {
+        lua_createtable(L, 0, 11);
+        lua_pushinteger(L, lua_Integer(c.body_a));
+        lua_setfield(L, -2, "a");
+        lua_pushinteger(L, c.body_b >= 0 ? lua_Integer(c.body_b) : lua_Integer(-1 - c.body_b));
+        lua_setfield(L, -2, c.body_b >= 0 ? "b" : "wall");
+        set_number(L, "x", c.point.x);
+        set_number(L, "y", c.point.y);
+        set_number(L, "nx", c.normal.x);
+        set_number(L, "ny", c.normal.y);
+        set_number(L, "fn", c.fn);
+        set_number(L, "fs", c.fs);
+        set_number(L, "overlap", c.overlap);
+        set_number(L, "rolling", c.rolling);
+        lua_pushboolean(L, c.sliding);
+        lua_setfield(L, -2, "sliding");
+        lua_rawseti(L, -2, ++k);
+    });
+    return 1;
+}
+
 int scene_contact_count(lua_State* L) {
     lua_pushinteger(L, lua_Integer(self(L, "scene:contact_count").scene.contact_count()));
     return 1;
@@ -776,6 +842,24 @@ int scene_profile(lua_State* L) {
         lua_setfield(L, -2, k);
     }
     return 1;
+}
+
+// scene:frame(): a VTK frame of the state now, on every VTK output (once per step).
+int scene_frame(lua_State* L) {
+    Session& s = self_outputs(L, "scene:frame");
+    if (s.observing) raise(L, "scene:frame: not from a history column or a phase function");
+    struct Observing {
+        Session& s;
+        ~Observing() { s.observing = false; }
+    } observing{s};
+    s.observing = true;
+    const std::uint64_t now = s.scene.steps();
+    for (auto& o : s.observers) {
+        if (!dynamic_cast<VtkObserver*>(o.get()) || o->last == now) continue;
+        o->observe(L, s);
+        o->last = now;
+    }
+    return 0;
 }
 
 // scene:close(): flush and close every observer now (also done by the GC).
@@ -852,6 +936,7 @@ void register_scene(lua_State* L) {
                                 {"every", guarded<scene_every>},
                                 {"cancel", guarded<scene_cancel>},
                                 {"vtk", guarded<scene_vtk>},
+                                {"frame", guarded<scene_frame>},
                                 {"history", guarded<scene_history>},
                                 {"body", guarded<scene_body>},
                                 {"bodies", guarded<scene_bodies>},
@@ -863,6 +948,7 @@ void register_scene(lua_State* L) {
                                 {"kinetic_energy", guarded<scene_kinetic_energy>},
                                 {"energy", guarded<scene_energy>},
                                 {"contact_count", guarded<scene_contact_count>},
+                                {"contacts", guarded<scene_contacts>},
                                 {"coordination", guarded<scene_coordination>},
                                 {"state_hash", guarded<scene_state_hash>},
                                 {"set", guarded<scene_set>},

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "lua-bindings/lua_module.hpp"
+#include "lua-bindings/provenance.hpp"
 #include "lua-bindings/run_loop.hpp"
 
 #ifndef GRAINLAB_SCRIPTS_DIR
@@ -130,6 +131,7 @@ int main(int argc, char** argv) {
     lua_rawseti(L, -2, 0);
     lua_setglobal(L, "arg");
     grainlab::lua::set_cli_params(L, params);
+    grainlab::lua::begin_run_record(L, script);
     grainlab::lua::make_globals_strict(L);
     grainlab::lua::install_signal_handlers();
 

@@ -10,14 +10,18 @@
 #include "io/output_claim.hpp"
 #include "io/vtk_series.hpp"
 #include "io/vtk_writer_thread.hpp"
+#include "lua-bindings/provenance.hpp"
 #include "lua-bindings/session.hpp"
 
 namespace grainlab::lua {
 
 class VtkObserver : public Observer {
 public:
+    // `phase_ref`: a registry reference to a function returning the frame's
+    // phase label (a string), owned and released with `L`; LUA_NOREF for none.
     VtkObserver(std::uint64_t every, const std::string& dir, const std::string& name,
-                io::VtkCompression compression);
+                io::VtkCompression compression, lua_State* L = nullptr, int phase_ref = LUA_NOREF);
+    ~VtkObserver() override;
     // Takes the snapshots; a background thread writes them (io/vtk_writer_thread.hpp).
     void observe(lua_State* L, Session& s) override;
     void close() override;
@@ -25,6 +29,8 @@ public:
 private:
     io::OutputClaim claim_;   // before series_: a clash is refused before anything is written
     io::VtkWriterThread series_;
+    lua_State* L_ = nullptr;
+    int phase_ref_ = LUA_NOREF;
 };
 
 // What a built-in column reads; contact counts are computed once per row.
@@ -52,6 +58,9 @@ struct HistoryColumn {
     std::string name;
     std::function<double(const RowContext&)> get;
     int lua_ref = LUA_NOREF;
+    std::string units;         // SI ("1": a pure number), written as the column's `units`
+    std::string description;   // one line, the column's `description`
+    bool integer = false;      // stored as int64 (the step)
 };
 
 class HistoryObserver : public Observer {
@@ -66,11 +75,13 @@ public:
     io::Hdf5History& file() { return file_; }
 
 private:
-    static std::vector<std::string> names(const std::vector<HistoryColumn>& columns);
+    static std::vector<io::HistoryColumnSpec> specs(const std::vector<HistoryColumn>& columns);
     std::vector<HistoryColumn> columns_;
     std::vector<double> row_;
     io::OutputClaim claim_;   // before file_: a clash is refused before the file is truncated
+    Provenance provenance_;   // root attributes: at creation, and with the end time at close
     io::Hdf5History file_;
+    bool closed_ = false;
     lua_State* L_ = nullptr;
 };
 

@@ -1,6 +1,7 @@
 // Writes with grainlab_io and reads back with VTK's and HDF5's own readers:
 // what matters is that other tools see the data, not that we can parse it.
 #include "io/hdf5_history.hpp"
+#include "io/sha256.hpp"
 #include "io/vtk_series.hpp"
 #include "io/vtk_writer_thread.hpp"
 
@@ -23,6 +24,7 @@
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
 #include <vtkXMLDataElement.h>
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLUtilities.h>
@@ -518,4 +520,99 @@ TEST_F(IoTest, KilledWriterLeavesFlushedRowsReadable) {
     H5Id file{H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose};
     ASSERT_GE(file.id, 0);
     expect_rows(file.id, 100);
+}
+
+namespace {
+
+// Reads a text attribute of the dataset /history/<column>.
+std::string column_text(hid_t file, const std::string& column, const char* name) {
+    H5Id dataset{H5Dopen2(file, ("history/" + column).c_str(), H5P_DEFAULT), H5Dclose};
+    if (dataset.id < 0) return "<no column>";
+    return read_text(dataset.id, name);
+}
+
+}  // namespace
+
+// Units and descriptions on the columns and the provenance on the root are
+// written before SWMR starts, so even a killed run keeps them; an integer
+// column is stored as int64.
+TEST_F(IoTest, ColumnMetadataAndRootAttributesSurviveAKill) {
+    const std::string path = (dir / "history.h5").string();
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+        try {
+            Hdf5History history(path,
+                                {{"step", "1", "steps taken", true},
+                                 {"time", "s", "simulated time", false},
+                                 {"load", "", "", false}},
+                                {{"script", std::string("/tmp/run.lua")}, {"param.seed", 7.0}});
+            for (int i = 0; i < 70; ++i) history.append({double(10 * i), 0.5 * i, 1.0});
+            history.flush();
+            std::raise(SIGKILL);
+        } catch (...) {
+        }
+        ::_exit(2);
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "child status " << status;
+
+    H5Id file{H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose};
+    ASSERT_GE(file.id, 0);
+    EXPECT_EQ(read_text(file.id, "script"), "/tmp/run.lua");
+    EXPECT_EQ(read_number(file.id, "param.seed"), 7.0);
+    EXPECT_EQ(column_text(file.id, "step", "units"), "1");
+    EXPECT_EQ(column_text(file.id, "time", "units"), "s");
+    EXPECT_EQ(column_text(file.id, "time", "description"), "simulated time");
+    EXPECT_EQ(column_text(file.id, "load", "units"), "<missing>");   // none given, none written
+
+    H5Id step{H5Dopen2(file.id, "history/step", H5P_DEFAULT), H5Dclose};
+    H5Id type{H5Dget_type(step.id), H5Tclose};
+    EXPECT_EQ(H5Tget_class(type.id), H5T_INTEGER);
+    EXPECT_EQ(H5Tget_size(type.id), 8u);
+    std::vector<long long> steps(70);
+    ASSERT_GE(H5Dread(step.id, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, steps.data()), 0);
+    for (int i = 0; i < 70; ++i) ASSERT_EQ(steps[std::size_t(i)], 10 * i);
+}
+
+TEST_F(IoTest, IntegerColumnRefusesAFraction) {
+    Hdf5History history((dir / "history.h5").string(), {{"step", "1", "", true}}, {});
+    history.append({3.0});
+    EXPECT_THROW(history.append({3.5}), std::invalid_argument);
+}
+
+// FIPS 180-4's examples, and a file against the bytes read back.
+TEST(Sha256, KnownDigests) {
+    using grainlab::io::sha256_hex;
+    EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+    EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+    EXPECT_EQ(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+              "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+    EXPECT_EQ(sha256_hex(std::string(1000000, 'a')),
+              "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
+TEST_F(IoTest, Sha256OfAFileIsThatOfItsBytes) {
+    const std::string path = (dir / "bytes.bin").string();
+    std::string bytes;
+    for (int i = 0; i < 200000; ++i) bytes += char(i * 7919 % 256);   // spans several read blocks
+    std::ofstream(path, std::ios::binary) << bytes;
+    EXPECT_EQ(grainlab::io::sha256_file_hex(path), grainlab::io::sha256_hex(bytes));
+    EXPECT_THROW(grainlab::io::sha256_file_hex((dir / "missing").string()), std::runtime_error);
+}
+
+TEST_F(IoTest, PhaseLabelsEveryPartOfAFrame) {
+    VtkSeries series(dir, "run");
+    series.write(0, 0.0, make_disks(2), make_walls(1), make_contacts(1), nullptr, "consolidation");
+    series.write(1, 0.5, make_disks(2), make_walls(1), make_contacts(1));   // no label
+    for (const char* part : {"particles", "walls", "contacts"}) {
+        auto labelled = read_vtp(dir / (std::string("run_") + part + "_000000.vtp"));
+        auto* phase = vtkStringArray::SafeDownCast(labelled->GetFieldData()->GetAbstractArray("phase"));
+        ASSERT_NE(phase, nullptr) << part;
+        ASSERT_EQ(phase->GetNumberOfValues(), 1) << part;
+        EXPECT_EQ(phase->GetValue(0), "consolidation") << part;
+        auto plain = read_vtp(dir / (std::string("run_") + part + "_000001.vtp"));
+        EXPECT_EQ(plain->GetFieldData()->GetAbstractArray("phase"), nullptr) << part;
+    }
 }

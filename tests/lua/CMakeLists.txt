@@ -6,6 +6,10 @@ foreach(t api_errors resting_disk determinism)
   add_test(NAME lua_${t} COMMAND grainlab ${lua_dir}/${t}.lua WORKING_DIRECTORY ${lua_dir})
 endforeach()
 add_test(NAME lua_outputs COMMAND grainlab ${lua_dir}/outputs.lua dir=${CMAKE_CURRENT_BINARY_DIR}/out-test)
+add_test(NAME lua_provenance COMMAND grainlab ${lua_dir}/provenance.lua dir=${CMAKE_CURRENT_BINARY_DIR}/out-provenance)
+add_test(NAME lua_contacts COMMAND grainlab ${lua_dir}/contacts.lua WORKING_DIRECTORY ${lua_dir})
+add_test(NAME lua_frames COMMAND grainlab ${lua_dir}/frames.lua exe=${exe} examples=${PROJECT_SOURCE_DIR}/examples
+         dir=${CMAKE_CURRENT_BINARY_DIR}/out-frames)
 
 # Servo, measurements, sample generation and the biaxial protocol.
 foreach(t servo stress_tensor strains generation protocol_library shear_cell)
