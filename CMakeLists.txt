@@ -42,3 +42,25 @@ endif()
 if(GRAINLAB_BENCH)
   add_subdirectory(bench)
 endif()
+
+# Installation: `cmake --install build --prefix P` puts the executable in
+# P/bin and everything it reads at run time under P/share/grainlab (the
+# executable looks there, relative to itself: lua-bindings/main.cpp).
+include(GNUInstallDirs)
+set(grainlab_share ${CMAKE_INSTALL_DATADIR}/grainlab)
+install(TARGETS grainlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY scripts/ DESTINATION ${grainlab_share}/scripts PATTERN "__pycache__" EXCLUDE)
+install(DIRECTORY examples/ DESTINATION ${grainlab_share}/examples)
+install(PROGRAMS tools/pvpython DESTINATION ${grainlab_share}/tools)
+install(FILES tools/pvpython_bootstrap.py DESTINATION ${grainlab_share}/tools)
+
+# `cpack -G DEB` in the build folder: a Debian package of the same files,
+# its library dependencies found by dpkg-shlibdeps.
+set(CPACK_PACKAGE_NAME grainlab)
+set(CPACK_PACKAGE_CONTACT "grainlab developers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "2D discrete element research workbench scripted in Lua")
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+include(CPack)

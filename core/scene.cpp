@@ -23,6 +23,28 @@ void validate(const SceneSettings& s, const char* where) {
 
 Scene::Scene(SceneSettings settings) : settings_(settings) { validate(settings_, "scene"); }
 
+void Scene::set_gravity(Vec2 g) {
+    require(std::isfinite(g.x) && std::isfinite(g.y), "Scene::set_gravity", "gravity", "finite", g.y);
+    if (settings_.track_energy && energy_started_) {
+        // The ledger takes the potential -m g.x at the start of each step and
+        // the kinetic energy as 1/2 m v(n-1/2).v(n+1/2), so gravity's work over
+        // a step is the trapezoid 1/2 m (g_before + g_after).dx: the potential
+        // that changes with g is the one at the middle of the last step,
+        // x - 1/2 v dt (the bodies the integrator moves: free disks and clumps).
+        Vec2 moment{0.0, 0.0};
+        for (std::size_t k = 0; k < disks_.size(); ++k) {
+            if (disks_.clump[k] != kNoClump) continue;
+            const DiskKin& q = disks_.kin[k];
+            moment = moment + q.m * Vec2{q.x - 0.5 * dt_prev_ * q.vx, q.y - 0.5 * dt_prev_ * q.vy};
+        }
+        for (std::size_t k = 0; k < clumps_.size(); ++k)
+            moment = moment + clumps_.mass[k] * (clumps_.pos[k] - (0.5 * dt_prev_) * clumps_.vel[k]);
+        const Vec2 change = g - settings_.gravity;
+        energy_.boundary_work -= change.x * moment.x + change.y * moment.y;
+    }
+    settings_.gravity = g;
+}
+
 void Scene::set_threads(unsigned threads) {
     SceneSettings s = settings_;
     s.threads = threads;

@@ -163,7 +163,9 @@ public:
     void scale_radii(double factor);
     // Replace material `index` (e.g. switch friction off to relax a sample).
     void set_material(std::uint32_t index, const Material& m);
-    void set_gravity(Vec2 g) { settings_.gravity = g; }
+    // With energy tracking on, the jump of the gravity potential is booked as
+    // boundary work (the work of whoever changes gravity), so the ledger stays closed.
+    void set_gravity(Vec2 g);
     void set_local_damping(double alpha);
     void set_track_energy(bool on);
     void set_threads(unsigned threads);   // 1 or 2

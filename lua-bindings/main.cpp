@@ -60,6 +60,37 @@ void replace_os_exit(lua_State* L) {
     lua_pop(L, 1);
 }
 
+// The protocol library: <prefix>/share/grainlab/scripts when the executable
+// is installed in <prefix>/bin (found from the executable's own path, so the
+// install can be moved), else the source tree's scripts/ it was built from.
+std::string scripts_directory() {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        const fs::path installed = exe.parent_path().parent_path() / "share" / "grainlab" / "scripts";
+        if (fs::is_directory(installed / "grainlab", ec)) return installed.lexically_normal().string();
+    }
+    return GRAINLAB_SCRIPTS_DIR;
+}
+
+// GRAINLAB_PATH: the user's own protocol folders, separated by ':', searched
+// after the script's folder and before the library.
+std::string user_path() {
+    const char* value = std::getenv("GRAINLAB_PATH");
+    std::string out, folder;
+    for (const char* c = value ? value : "";; ++c) {
+        if (*c == ':' || *c == '\0') {
+            if (!folder.empty()) out += folder + "/?.lua;" + folder + "/?/init.lua;";
+            folder.clear();
+            if (*c == '\0') break;
+        } else {
+            folder += *c;
+        }
+    }
+    return out;
+}
+
 void add_to_path(lua_State* L, const std::string& dirs) {
     lua_getglobal(L, "package");
     lua_getfield(L, -1, "path");
@@ -121,10 +152,13 @@ int main(int argc, char** argv) {
     }
     luaL_openlibs(L);
     replace_os_exit(L);
+    const std::string scripts = scripts_directory();
     luaL_requiref(L, "grainlab", open_grainlab, 1);
+    lua_pushstring(L, scripts.c_str());
+    lua_setfield(L, -2, "scripts_dir");
     lua_pop(L, 1);
     const std::string script_dir = std::filesystem::path(script).parent_path().string();
-    add_to_path(L, (script_dir.empty() ? std::string(".") : script_dir) + "/?.lua;" + GRAINLAB_SCRIPTS_DIR +
+    add_to_path(L, (script_dir.empty() ? std::string(".") : script_dir) + "/?.lua;" + user_path() + scripts +
                        "/?.lua;");
     lua_createtable(L, argc, 0);
     lua_pushstring(L, script.c_str());

@@ -87,7 +87,7 @@ std::vector<HistoryColumn> builtin_columns(const Scene& scene) {
             {"rolling", &EnergyLedger::rolling, "dissipated by rolling resistance at its limit, cumulative"},
             {"wall_work", &EnergyLedger::wall_work, "work done on the bodies by moving walls, cumulative"},
             {"boundary_work", &EnergyLedger::boundary_work,
-             "work done by held degrees of freedom and applied loads, cumulative"}};
+             "work done by held degrees of freedom, applied loads and changes of gravity, cumulative"}};
         for (const auto& [name, field, description] : fields)
             add(name, "J", description, [f = field](const RowContext& r) { return r.scene.energy().*f; });
         add("energy_imbalance", "J", "supplied - stored - dissipated energy: the bookkeeping's error",

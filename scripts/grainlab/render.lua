@@ -3,12 +3,6 @@
 --   require("grainlab.render").print_command(p.out .. "/settle.pvd")
 local render = {}
 
--- This file's folder, scripts/grainlab/, finds the others (source tree or install).
-local function scripts_dir()
-    local here = assert(package.searchpath("grainlab.render", package.path), "grainlab.render: not on package.path")
-    return here:match("^(.*)/grainlab/render%.lua$") or "."
-end
-
 local function exists(path)
     local f = io.open(path)
     if f then f:close() end
@@ -16,9 +10,11 @@ local function exists(path)
 end
 
 function render.command(pvd)
-    local scripts = scripts_dir()
-    -- tools/pvpython finds Debian's pvpython (unpacked by install.sh) and a display.
+    -- grainlab.scripts_dir is the source tree's scripts/ or <prefix>/share/grainlab/scripts;
+    -- tools/ sits beside it in both.
+    local scripts = grainlab.scripts_dir
     local root = scripts:match("^(.*)/scripts$") or (scripts .. "/..")
+    -- tools/pvpython finds Debian's pvpython (unpacked by install.sh) and a display.
     local pvpython = root .. "/tools/pvpython"
     if not exists(pvpython) then pvpython = "pvpython" end
     return string.format("%s %s/paraview/render.py %s", pvpython, scripts, pvd)

@@ -51,4 +51,20 @@ if SHARE=$share "$exe" sub/uses_both.lua > missing.log 2>&1; then
   echo "install_test: found 'mine' without GRAINLAB_PATH"; exit 1
 fi
 grep -q "module 'mine' not found" missing.log || { cat missing.log; exit 1; }
+
+# A Debian package of the same files, with its library dependencies.
+cd "$work"
+cpack -G DEB --config "$build/CPackConfig.cmake" -B "$work/deb" > cpack.log 2>&1 || { cat cpack.log; exit 1; }
+deb=$(ls "$work"/deb/grainlab_*.deb)
+dpkg-deb -c "$deb" > contents.txt
+for f in ./usr/bin/grainlab ./usr/share/grainlab/scripts/grainlab/biaxial.lua \
+         ./usr/share/grainlab/scripts/paraview/render.py ./usr/share/grainlab/examples/settle.lua; do
+  grep -q " $f\$" contents.txt || { echo "install_test: $f not in $deb"; cat contents.txt; exit 1; }
+done
+depends=$(dpkg-deb -f "$deb" Depends)
+case "$depends" in
+  *liblua5.4*hdf5*|*hdf5*liblua5.4*) ;;
+  *) echo "install_test: $deb depends on '$depends', without Lua and HDF5"; exit 1 ;;
+esac
+echo "install_test: $(basename "$deb"), Depends: $depends"
 echo "install_test: ok ($prefix)"

@@ -8,6 +8,7 @@ endforeach()
 add_test(NAME lua_outputs COMMAND grainlab ${lua_dir}/outputs.lua dir=${CMAKE_CURRENT_BINARY_DIR}/out-test)
 add_test(NAME lua_provenance COMMAND grainlab ${lua_dir}/provenance.lua dir=${CMAKE_CURRENT_BINARY_DIR}/out-provenance)
 add_test(NAME lua_contacts COMMAND grainlab ${lua_dir}/contacts.lua WORKING_DIRECTORY ${lua_dir})
+add_test(NAME lua_gravity_change COMMAND grainlab ${lua_dir}/gravity_change.lua WORKING_DIRECTORY ${lua_dir})
 add_test(NAME lua_frames COMMAND grainlab ${lua_dir}/frames.lua exe=${exe} examples=${PROJECT_SOURCE_DIR}/examples
          dir=${CMAKE_CURRENT_BINARY_DIR}/out-frames)
 
