@@ -5,13 +5,17 @@
 --   1. after consolidation (frictionless walls) theta_sigma is 90 degrees: the
 --      major stress vertical (sigma_v > sigma_h), not 0 or -90. The Love-Weber
 --      tensor's shear part is the packing's residual (the walls' normal forces
---      off their mid-points), which at 300 grains tilts theta by several
---      degrees from seed to seed (82.5, 88.1, 92.3, 84.1 degrees seen): the
---      tolerance here is 10 degrees; the issue's 2 degrees needs the full
---      sample (the residual falls as 1/sqrt(N)), and the example records
---      theta_sigma after consolidation in its results;
+--      off their mid-points), which at this size tilts theta by several
+--      degrees from sample to sample (82.5, 88.1, 92.3, 84.1 seen at 300
+--      grains; 90.9 here, 94.6 in the sanitizer build, whose round-off grows
+--      another packing): the tolerance is 10 degrees; the issue's 2 degrees
+--      is not met even at the paper's size (3.0 and 4.1 degrees for disks and
+--      clumps at 5148 grains, seed 1), and the example
+--      records theta_sigma after consolidation in its results;
 --   2. sigma_v stays within 1% of its target after the first 1% of shear
---      (the protocol watches it every step);
+--      (the protocol watches it every step). 600 grains: at 300 a force chain
+--      collapsing moved it 1.65% in one build's round-off (0.34% in another);
+--      at 600, 0.08% and 0.30%;
 --   3. under shear theta_sigma rotates from 90 towards 45: below 80 at gamma = 3%
 --      and above 40 (it approaches the strain rate's 45 from above);
 --   4. the boundary and the inner best-fit strain rates agree: the mean shear
@@ -21,7 +25,7 @@
 --      fluctuations (averaged over each record interval);
 --   5. a restart mid-shear (checkpoint at gamma = 2%, the protocol's numbers in
 --      it) continued to 3% is bit-identical to the uninterrupted run (state hash).
-local p = grainlab.params{count = 300, dir = "simple-shear-small"}
+local p = grainlab.params{count = 600, dir = "simple-shear-small"}
 local check = require("check")
 local sample = require("grainlab.sample")
 local simple_shear = require("grainlab.simple_shear")
@@ -44,7 +48,7 @@ if theta0 < 0 then theta0 = theta0 + 180 end   -- 90 is the same line as -90
 print(string.format("consolidated (%s, %d steps): Love-Weber (%.4g, %.4g, %.4g) Pa, theta_sigma %.3f deg",
                     c.ended_by, c.steps, sxx, syy, sxy, theta0))
 if math.abs(theta0 - 90) > 10 then error(string.format("theta_sigma after consolidation %.3f, want 90 +- 10", theta0)) end
-print("ok: theta_sigma after consolidation within 10 degrees of 90 (300 grains)")
+print(string.format("ok: theta_sigma after consolidation within 10 degrees of 90 (%d grains)", p.count))
 
 local run = simple_shear.start{scene = scene, walls = walls, lateral = lateral, vertical = vertical,
                                inertial_number = 1e-4, diameter = diameter, density = density, ramp_gamma = 0.002}
