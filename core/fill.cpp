@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "core/random.hpp"
 
 namespace grainlab {
@@ -92,6 +93,15 @@ std::vector<std::uint32_t> fill_disks(Scene& scene, const FillDef& def) {
         for (const DiskKin& d : scene.disks().kin) grid.insert({d.x, d.y}, d.r);
     }
 
+    // Refused before anything is allocated: a count whose disks cannot fit in
+    // memory would otherwise grow the scene until the allocator fails.
+    const double need = double(def.count) * double(shape.size()) * double(kMinBytesPerDisk);
+    const double have = double(memory_limit());
+    if (need > have)
+        throw InputError(message(where, ": count ", def.count, " needs at least ", need / 1e9, " GB (",
+                                 kMinBytesPerDisk, " bytes per disk), more than the ", have / 1e9,
+                                 " GB this process can have"));
+
     Random rng(def.seed);
     const std::size_t attempts = def.max_attempts ? def.max_attempts : 100000;
     std::vector<std::uint32_t> ids;
@@ -103,6 +113,8 @@ std::vector<std::uint32_t> fill_disks(Scene& scene, const FillDef& def) {
         const double size = rng.uniform(def.rmin, def.rmax);
         const double scale = size / unit, r = reach * scale;
         bool placed = false;
+        if (const int sig = stop_requested(scene.stop_flag()))
+            throw Stopped(message(where, ": interrupted by signal ", sig, " after placing ", n, " of ", def.count));
         for (std::size_t a = 0; a < attempts && !placed; ++a) {
             const Vec2 c{rng.uniform(def.xmin + r, def.xmax - r), rng.uniform(def.ymin + r, def.ymax - r)};
             const double angle = def.clump_template ? rng.uniform(0.0, 2.0 * M_PI) : 0.0;

@@ -1,5 +1,11 @@
 #include "core/memory.hpp"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdint>
+
 #include "core/scene.hpp"
 
 namespace grainlab {
@@ -35,6 +41,16 @@ MemoryUse memory_use(const Scene& s) {
     m.pair_build = s.broad_.memory_bytes() +
                    bytes(s.fresh_disk_pairs_, s.scratch_disk_pairs_, s.fresh_wall_pairs_, s.scratch_wall_pairs_);
     return m;
+}
+
+std::size_t memory_limit() {
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    std::size_t limit = pages > 0 && page > 0 ? std::size_t(pages) * std::size_t(page) : SIZE_MAX;
+    for (int resource : {RLIMIT_AS, RLIMIT_DATA}) {
+        rlimit r{};
+        if (getrlimit(resource, &r) == 0 && r.rlim_cur != RLIM_INFINITY) limit = std::min<std::size_t>(limit, r.rlim_cur);
+    }
+    return limit;
 }
 
 }  // namespace grainlab

@@ -17,4 +17,12 @@ struct MemoryUse {
 
 MemoryUse memory_use(const Scene& scene);
 
+// What any disk costs once the scene has stepped (its rows, its share of the
+// pair lists): below every figure of the README's memory table (306-346 bytes).
+constexpr std::size_t kMinBytesPerDisk = 300;
+
+// The most memory this process can have: the physical memory, or less when
+// an address-space or data limit (ulimit -v, -d) is set.
+std::size_t memory_limit();
+
 }  // namespace grainlab

@@ -23,6 +23,7 @@
 #include "core/memory.hpp"
 #include "core/servo.hpp"
 #include "core/shear_cell.hpp"
+#include "core/stop_flag.hpp"
 #include "core/thread_team.hpp"
 #include "core/time_step.hpp"
 #include "core/wall.hpp"
@@ -128,7 +129,11 @@ public:
     double solid_area() const;
 
     // --- stepping ---
+    // Polls the stop flag before each step: Stopped leaves the scene after a whole step.
     void step(std::uint64_t n = 1);
+    // Long loops (step, fill_disks) poll this flag (core/stop_flag.hpp); null: never stopped.
+    void set_stop_flag(StopFlag flag) { stop_ = flag; }
+    StopFlag stop_flag() const { return stop_; }
     double dt() const { return dt_; }
     std::uint64_t steps() const { return step_count_; }
     double time() const { return time_; }
@@ -244,6 +249,7 @@ private:
     bool any_fixed_ = false;   // refreshed by rebuild(), which any change of fixity triggers
     double skin_ = 0.0;
     double dt_ = 0.0, dt_prev_ = 0.0;
+    StopFlag stop_ = nullptr;
     std::uint64_t step_count_ = 0;
     double time_ = 0.0;
     EnergyLedger energy_;

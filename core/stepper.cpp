@@ -270,6 +270,8 @@ void Scene::step(std::uint64_t n) {
     const IntegrateFn integrate_clumps = clumps_.size() ? clump_integrator(fx) : nullptr;
     const bool track = has(fx, kTrackEnergy);
     for (std::uint64_t s = 0; s < n; ++s) {
+        if (const int sig = stop_requested(stop_))
+            throw Stopped(message("interrupted by signal ", sig, " at step ", step_count_));
         auto t = Clock::now();
         std::array<EnergyStep, kParts> parts{};
         contact_stage(parts, disk_kernel, cross_kernel, wall_kernel);

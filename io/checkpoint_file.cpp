@@ -141,10 +141,18 @@ void write_checkpoint(const std::string& path, const Archive& archive) {
 Archive read_checkpoint(const std::string& path) {
     QuietErrors quiet;
     if (!std::filesystem::exists(path)) throw std::runtime_error("checkpoint '" + path + "': no such file");
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size == 0) throw std::runtime_error("checkpoint '" + path + "': truncated (the file is empty)");
     if (H5Fis_hdf5(path.c_str()) <= 0)
         throw std::runtime_error("checkpoint '" + path + "': not an HDF5 file (truncated or foreign)");
-    Id file(check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path, "open the checkpoint (truncated?)"),
-            H5Fclose);
+    // A file cut short (a copy interrupted, the .tmp of a full disk) still has
+    // HDF5's signature; opening it is what fails, with HDF5's own words.
+    const hid_t opened = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (opened < 0)
+        throw std::runtime_error("checkpoint '" + path + "': truncated or damaged (" + std::to_string(size) +
+                                 " bytes; HDF5: " + hdf5::error_stack() + ")");
+    Id file(opened, H5Fclose);
     Archive a;
     if (H5Aexists(file.get(), "format") <= 0)
         throw std::runtime_error("checkpoint '" + path + "': not a grainlab checkpoint (no format attribute)");

@@ -19,7 +19,14 @@
 
 namespace grainlab::lua {
 
+std::vector<Session*>& live_sessions() {
+    static std::vector<Session*> sessions;
+    return sessions;
+}
+
 Session::~Session() {
+    auto& live = live_sessions();
+    live.erase(std::remove(live.begin(), live.end(), this), live.end());
     // A destructor must not throw: a writer's late failure (a frame written in
     // the background) is reported here, on stderr.
     for (auto& o : observers) {
@@ -887,6 +894,8 @@ int restore_scene(lua_State* L) {
     luaL_setmetatable(L, kSceneType);
     box->session = new Session(std::move(*scene));
     box->session->L = main_thread(L);
+    box->session->scene.set_stop_flag(stop_flag());
+    live_sessions().push_back(box->session);
     lua_createtable(L, 0, int(a.user_numbers.size() + a.user_texts.size()));
     for (const auto& [k, v] : a.user_numbers) {
         lua_pushnumber(L, v);
@@ -907,6 +916,8 @@ int new_scene(lua_State* L) {
     luaL_setmetatable(L, kSceneType);
     box->session = new Session(settings);
     box->session->L = main_thread(L);
+    box->session->scene.set_stop_flag(stop_flag());
+    live_sessions().push_back(box->session);
     return 1;
 }
 

@@ -49,6 +49,7 @@ int exit_closing(lua_State* L) {
         status = lua_toboolean(L, 1) ? EXIT_SUCCESS : EXIT_FAILURE;
     else
         status = static_cast<int>(luaL_optinteger(L, 1, EXIT_SUCCESS));
+    grainlab::lua::forget_state();
     lua_close(L);
     std::exit(status);
 }
@@ -167,7 +168,7 @@ int main(int argc, char** argv) {
     grainlab::lua::set_cli_params(L, params);
     grainlab::lua::begin_run_record(L, script);
     grainlab::lua::make_globals_strict(L);
-    grainlab::lua::install_signal_handlers();
+    grainlab::lua::install_signal_handlers(L);
 
     lua_pushcfunction(L, traceback);
     lua_pushcfunction(L, run_script);
@@ -176,9 +177,15 @@ int main(int argc, char** argv) {
     int code = 0;
     if (status != LUA_OK) {
         std::fprintf(stderr, "grainlab: %s\n", lua_tostring(L, -1));
-        code = grainlab::lua::interrupted() ? 128 + grainlab::lua::interrupt_signal() : 1;
+        lua_pop(L, 1);
+        code = 1;
+    }
+    if (grainlab::lua::interrupted()) {
+        grainlab::lua::finish_interrupted(L);
+        code = 128 + grainlab::lua::interrupt_signal();
     }
     // Closing the state runs the finalizers that flush and close every output file.
+    grainlab::lua::forget_state();
     lua_close(L);
     return code;
 }

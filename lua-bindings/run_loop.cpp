@@ -14,11 +14,26 @@ namespace grainlab::lua {
 namespace {
 
 volatile std::sig_atomic_t g_signal = 0;
+lua_State* volatile g_lua = nullptr;
+// After an interrupt, the shutdown's Lua code (history columns) may run until then.
+bool g_grace = false;
+std::chrono::steady_clock::time_point g_grace_until;
+
+// Raised from the signal flag on every Lua instruction: Lua code that never
+// returns to the run loop (an endless loop at the top level, in a callback,
+// in `until`, in a history column) stops at once, and a pcall cannot catch
+// it for long (the next instruction raises again).
+void interrupt_hook(lua_State* L, lua_Debug*) {
+    if (g_grace && std::chrono::steady_clock::now() < g_grace_until) return;
+    luaL_error(L, "interrupted by signal %d", static_cast<int>(g_signal));
+}
 
 extern "C" void on_signal(int sig) {
     g_signal = sig;
     // A second Ctrl-C ends the program at once.
     std::signal(sig, SIG_DFL);
+    // lua_sethook may be called from a signal handler (Lua's own lua.c does).
+    if (lua_State* L = g_lua) lua_sethook(L, interrupt_hook, LUA_MASKCOUNT, 1);
 }
 
 // Keeps batches short enough (~0.2 s) that progress and interrupts are timely.
@@ -50,13 +65,55 @@ void check_fixed_step(Session& s) {
 
 }  // namespace
 
-void install_signal_handlers() {
+void install_signal_handlers(lua_State* L) {
+    g_lua = L;
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
 }
 
+void forget_state() { g_lua = nullptr; }
+
 bool interrupted() { return g_signal != 0; }
 int interrupt_signal() { return g_signal; }
+StopFlag stop_flag() { return &g_signal; }
+
+namespace {
+
+int observe_last(lua_State* L) {
+    observe_now(L, *static_cast<Session*>(lua_touserdata(L, 1)), true);
+    return 0;
+}
+
+}  // namespace
+
+void finish_interrupted(lua_State* L) {
+    g_grace = true;
+    g_grace_until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+    for (Session* s : live_sessions()) {
+        if (s->observers.empty()) continue;
+        lua_pushcfunction(L, observe_last);
+        lua_pushlightuserdata(L, s);
+        const bool observed = lua_pcall(L, 1, 0, 0) == LUA_OK;
+        if (!observed) {
+            std::fprintf(stderr, "grainlab: the last observation at step %llu failed: %s\n",
+                         static_cast<unsigned long long>(s->scene.steps()), lua_tostring(L, -1));
+            lua_pop(L, 1);
+        }
+        for (auto& o : s->observers) {
+            try {
+                o->close();
+            } catch (const std::exception& e) {
+                std::fprintf(stderr, "grainlab: closing an output: %s\n", e.what());
+            }
+        }
+        s->observers.clear();
+        s->closed = true;
+        std::fprintf(stderr, "grainlab: scene at step %llu: %s, outputs closed\n",
+                     static_cast<unsigned long long>(s->scene.steps()),
+                     observed ? "a last observation taken" : "no last observation");
+    }
+    g_grace = false;
+}
 
 void observe_now(lua_State* L, Session& s, bool force) {
     // Session::observing: a history column must not change s.observers under this loop.
@@ -116,11 +173,9 @@ std::uint64_t run(lua_State* L, Session& s, const RunRequest& request) {
             if (stop) break;
         }
         if (interrupted()) {
-            observe_now(L, s, true);
-            for (auto& o : s.observers) o->close();
+            // The last observation and the closing are finish_interrupted's, for every scene.
             progress.finish();
-            throw RunError(message("interrupted by signal ", interrupt_signal(), " at step ", now,
-                                   "; history flushed and a last frame written"));
+            throw RunError(message("interrupted by signal ", interrupt_signal(), " at step ", now));
         }
         if (request.progress_ref != LUA_NOREF && progress.due()) {
             lua_rawgeti(L, LUA_REGISTRYINDEX, request.progress_ref);

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "core/stop_flag.hpp"
 #include "lua-bindings/session.hpp"
 
 namespace grainlab::lua {
@@ -22,8 +23,16 @@ std::uint64_t run(lua_State* L, Session& s, const RunRequest& request);
 // Fire observers due at the current step (used at the end of runs too).
 void observe_now(lua_State* L, Session& s, bool force);
 
-void install_signal_handlers();
+// SIGINT and SIGTERM: the first sets the flag the run loop and the core's long
+// loops poll (core/stop_flag.hpp) and a Lua hook that stops Lua code at its next
+// instruction; a second ends the program at once.
+void install_signal_handlers(lua_State* L);
+void forget_state();   // before lua_close: the handler must not touch a closed state
 bool interrupted();
 int interrupt_signal();
+StopFlag stop_flag();
+// After an interrupt: every scene's last observation (a history row, a frame,
+// the autosave; Lua code in it gets a second) and its outputs closed.
+void finish_interrupted(lua_State* L);
 
 }  // namespace grainlab::lua

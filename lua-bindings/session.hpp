@@ -37,6 +37,10 @@ struct Callback {
     int ref;   // LUA_REGISTRYINDEX reference to the function
 };
 
+struct Session;
+// Every scene alive in the state (registered when made, removed by ~Session).
+std::vector<Session*>& live_sessions();
+
 struct Session {
     explicit Session(SceneSettings settings) : scene(settings) {}
     explicit Session(Scene&& restored) : scene(std::move(restored)) {}

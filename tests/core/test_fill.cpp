@@ -7,6 +7,8 @@
 
 #include "core/error.hpp"
 #include "core/fill.hpp"
+#include "core/memory.hpp"
+#include "core/stop_flag.hpp"
 #include "scenes.hpp"
 
 namespace grainlab::testing {
@@ -84,6 +86,52 @@ TEST(Fill, ImpossibleFillThrowsNamingFill) {
     // A region narrower than one disk is refused before any placement.
     f.xmax = 1e-3;
     EXPECT_THROW(fill_disks(s, f), InputError);
+}
+
+}  // namespace
+}  // namespace grainlab::testing
+
+namespace grainlab::testing {
+namespace {
+
+// A count whose disks cannot fit in this process's memory is refused before
+// anything is placed (it used to grow the scene until std::bad_alloc).
+TEST(Fill, CountBeyondMemoryIsRefusedBeforeAllocating) {
+    Scene s;
+    s.add_material(Material{});
+    FillDef f;
+    f.xmin = 0, f.ymin = 0, f.xmax = 1e6, f.ymax = 1e6;
+    f.rmin = f.rmax = 1e-3;
+    f.count = memory_limit() / kMinBytesPerDisk + 1;
+    try {
+        fill_disks(s, f);
+        FAIL() << "expected InputError";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("this process can have"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(s.disks().size(), 0u);
+}
+
+// Long loops poll the stop flag and stop at a consistent point.
+TEST(Fill, StopFlagEndsFillAndSteps) {
+    Scene s;
+    s.add_material(Material{});
+    volatile std::sig_atomic_t flag = 0;
+    s.set_stop_flag(&flag);
+    FillDef f = region(5);
+    fill_disks(s, f);
+    s.step(3);
+    flag = 2;
+    try {
+        s.step(10);
+        FAIL() << "expected Stopped";
+    } catch (const Stopped& e) {
+        EXPECT_NE(std::string(e.what()).find("interrupted by signal 2 at step 3"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(s.steps(), 3u);   // no step was begun
+    f.seed = 6;
+    EXPECT_THROW(fill_disks(s, f), Stopped);
+    EXPECT_EQ(s.disks().size(), region(5).count);
 }
 
 }  // namespace

@@ -84,3 +84,8 @@ add_test(NAME lua_biaxial_example COMMAND grainlab ${lua_dir}/biaxial_example.lu
 expect(biaxial_sigma2_warning ../../examples/biaxial.lua
        "count=300 inertial_number=1e-3 final_strain=0.02 frames=1 tolerance=1e-4 out=${CMAKE_CURRENT_BINARY_DIR}/biaxial-warn"
        ok "biaxial.shear: warning: sigma_2 = .* off the confining stress")
+# The first SIGINT stops endless Lua code and a long fill, with a clean shutdown.
+add_test(NAME lua_interrupt_lua COMMAND grainlab ${lua_dir}/interrupt_lua.lua exe=${exe}
+         dir=${CMAKE_CURRENT_BINARY_DIR}/interrupt-lua)
+add_test(NAME lua_checkpoint_faults COMMAND grainlab ${lua_dir}/checkpoint_faults.lua dir=${CMAKE_CURRENT_BINARY_DIR}
+         WORKING_DIRECTORY ${lua_dir})

@@ -14,6 +14,10 @@ check.fails(function() scene:body(1.5) end, "got 1.5", "id 1.5")
 check.fails(function() scene:body("zero") end, "got 'zero'", "id as a word")
 if scene:body(0):position() ~= 0 then error("scene:body(0) is not body 0") end
 
+-- A fill whose disks cannot fit in memory, refused before allocating.
+check.fails(function() scene:fill{region = {0, 0, 1e6, 1e6}, count = 1e12, radius = 1e-3} end,
+            "fill: count 1000000000000 needs at least 300000 GB", "fill beyond memory")
+
 -- A misspelt key is named when the key it stands for is missing.
 check.fails(function() scene:disk{x = 0, y = 0, radisu = 1e-3} end, "'radisu'", "misspelt required key")
 -- The keys an option table knows include those only looked for.

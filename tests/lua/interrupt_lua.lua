@@ -1,0 +1,35 @@
+-- The first SIGINT stops Lua code that never returns to the run loop (at the
+-- top level, in a callback, in `until`, in a history column, under pcall) and
+-- a long fill, within a second, with the clean shutdown of an interrupted run:
+-- exit code 130, the history closed and readable with its rows.
+local p = grainlab.params{exe = "", dir = "."}
+local child = arg[0]:gsub("interrupt_lua%.lua$", "interrupt_lua_child.lua")
+os.execute(string.format("mkdir -p %q", p.dir))
+-- where -> history rows (every 10 steps up to the step where the endless code starts)
+local cases = {{"top", 6}, {"callback", 6}, {"until", 6}, {"column", 5}, {"pcall", 6}, {"fill", 1}}
+for _, case in ipairs(cases) do
+    local where, want_rows = case[1], case[2]
+    local file = p.dir .. "/history-" .. where .. ".h5"
+    os.remove(file)
+    -- SIGINT 1 s after the start; a child still alive 3 s later is killed (exit 137).
+    local cmd = string.format("timeout --preserve-status -k 3 -s INT 1 %q %q dir=%q where=%s 2>&1", p.exe, child,
+                              p.dir, where)
+    local t0 = grainlab.clock()
+    local pipe = assert(io.popen(cmd))
+    local out = pipe:read("a")
+    local _, how, code = pipe:close()
+    local elapsed = grainlab.clock() - t0
+    if not out:find("ready", 1, true) then error(where .. ": the child never got to its endless part:\n" .. out) end
+    if how ~= "exit" or code ~= 130 then
+        error(string.format("%s: exit %s %s after %.1f s, want 130 (stopped by the first SIGINT):\n%s", where, how,
+                            code, elapsed, out))
+    end
+    if not out:find("signal 2", 1, true) then error(where .. ": no word of the signal:\n" .. out) end
+    local dump = assert(io.popen("h5dump -d /history/step " .. file .. " 2>&1")):read("a")
+    local rows = tonumber(dump:match("DATASPACE%s+SIMPLE%s+{%s+%(%s*(%d+)%s*%)"))
+    if rows ~= want_rows then
+        error(string.format("%s: the history has %s rows, want %d:\n%s\n%s", where, tostring(rows), want_rows, dump, out))
+    end
+    print(string.format("ok: %s: stopped by the first SIGINT (exit 130, %.1f s), history closed with %d rows", where,
+                        elapsed, rows))
+end
