@@ -24,7 +24,7 @@ struct Archive {
 };
 
 // Layout version: bump whenever a field is added, removed or changes type.
-inline constexpr int kArchiveVersion = 3;
+inline constexpr int kArchiveVersion = 4;   // 4: Wall::moved_velocity, moved_omega
 
 Archive save_scene(const Scene& scene);
 // Throws InputError naming the field when a blob is missing or malformed.

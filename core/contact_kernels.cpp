@@ -165,7 +165,7 @@ struct WallContact {
                     // The last dashpot force's work over the step in which the contact ended
                     // (see the disk-disk kernel).
                     if (dashpot[k] != 0.0 && d2 > 0.0) {
-                        const Vec2 vw = W.velocity_at(q);
+                        const Vec2 vw = W.moved_velocity_at(q);
                         viscous += 0.5 * dt * dot(Vec2{D.vx, D.vy} - vw, delta) / std::sqrt(d2) * dashpot[k];
                     }
                     dashpot[k] = 0.0;
@@ -184,7 +184,7 @@ struct WallContact {
             }
             const double overlap = D.r - d, arm = D.r - 0.5 * overlap;
             const Vec2 cp = centre + arm * nrm;
-            const Vec2 vw = W.velocity_at(cp);
+            const Vec2 vw = W.moved_velocity_at(cp);
             const double rvx = D.vx - vw.x, rvy = D.vy - vw.y;
             const PairCoefficients& c = a.coeff[D.mat * a.materials + W.mat];
             const double fe = c.kn * overlap;
@@ -208,7 +208,7 @@ struct WallContact {
             }
             if constexpr (has(E, kRolling)) {
                 // Against a wall R_r is the disk's radius, and the rotation is relative to the wall's.
-                load[pairs[k].disk].t += rolling_torque<E>(rolling[k], rolling_stiffness(c, D.r), D.w - W.omega, dt,
+                load[pairs[k].disk].t += rolling_torque<E>(rolling[k], rolling_stiffness(c, D.r), D.w - W.moved_omega, dt,
                                                            c.rolling_friction * D.r * fe, elastic, roll);
             }
             load[pairs[k].disk].fx += fx;

@@ -86,6 +86,9 @@ std::uint32_t Scene::add_wall(const WallDef& def) {
     w.b = def.b;
     w.velocity = def.velocity;
     w.omega = def.omega;
+    // A wall made moving counts as moving already (its first step as before).
+    w.moved_velocity = def.velocity;
+    w.moved_omega = def.omega;
     w.pivot = def.pivot ? *def.pivot : 0.5 * (def.a + def.b);
     w.mat = def.material;
     w.id = next_wall_id_++;

@@ -187,6 +187,8 @@ void Scene::advance_walls(EnergyStep& e) {
         e.wall_work -= dot(w.force, 0.5 * (w.last_shift + shift)) + w.moment * 0.5 * (w.last_turn + turn);
         w.last_shift = shift;
         w.last_turn = turn;
+        w.moved_velocity = w.velocity;
+        w.moved_omega = w.omega;
         if (w.moving()) w.advance(dt_);
     }
 }

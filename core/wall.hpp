@@ -28,10 +28,16 @@ struct Wall {
     // The last step's translation and turn, for the trapezoid rule of the wall's work.
     Vec2 last_shift;
     double last_turn = 0.0;
+    // Velocity and angular velocity of the last move, the one that brought the
+    // wall where it is. The contacts use these: the geometry and the disks'
+    // velocities are at the last (half) step, while `velocity` may already be
+    // the one set for the coming step (a wall stopped between steps).
+    Vec2 moved_velocity;
+    double moved_omega = 0.0;
 
     bool moving() const { return velocity.x != 0.0 || velocity.y != 0.0 || omega != 0.0; }
-    // Velocity of the wall's material point at p.
-    Vec2 velocity_at(Vec2 p) const { return velocity + omega * perp(p - pivot); }
+    // Velocity of the wall's material point at p during its last move.
+    Vec2 moved_velocity_at(Vec2 p) const { return moved_velocity + moved_omega * perp(p - pivot); }
     // Advance by dt: translate, then turn about the (moved) pivot.
     void advance(double dt);
     double length() const { return norm(b - a); }

@@ -232,3 +232,66 @@ TEST(Energy, BalanceClosesAtAutomaticStepForCompressedPacking) {
 
 }  // namespace
 }  // namespace grainlab::testing
+
+namespace grainlab::testing {
+namespace {
+
+// The ledger's imbalance without its end term: after step n the wall work
+// holds the first half of the trapezoid of the move made in that step,
+// F_n . dx_n / 2, whose second half (F_n+1 . dx_n / 2) comes with the next
+// step. That half is booked ahead of the springs and the bodies, so a wall
+// that stops removes it from the snapshot: a jump of half a step's work that
+// is the snapshot's, not an error of the balance.
+double settled_imbalance(const Scene& s) {
+    double ahead = 0.0;   // wall work booked for the move not yet finished
+    for (const Wall& w : s.walls()) ahead -= dot(w.force, 0.5 * w.last_shift) + w.moment * 0.5 * w.last_turn;
+    return s.energy().imbalance() + ahead;
+}
+
+// A wall stopped and started again abruptly, between steps (as a protocol
+// does): the contacts must see the velocity of the wall's last move, the one
+// that brought the geometry where it is, and not the new one for the coming
+// step. With the new one, the stop's step left out of every contact on the
+// wall the shear displacement of the wall's whole last move (v dt), and the
+// ledger booked its work, F v dt, that nobody did (the issue: 32% of the
+// stopped phase's dissipation in a 300-disk box). Here the floor of a
+// compressed packing slides, stops and starts again under it; each phase is
+// held to the spec's 1% of what it dissipated (measured: a few 1e-4 after the
+// fix, 41% for the stop before it).
+TEST(Energy, BalanceClosesThroughAStopAndStartOfAWall) {
+    SceneSettings set;   // automatic step
+    set.track_energy = true;
+    set.gravity = {0.0, -9.81};
+    set.local_damping = 0.3;
+    Material grain;   // mu 0.5
+    grain.damping_ratio = 0.1;
+    Material wall;
+    wall.friction = 0.3;
+    LatticeDef def;
+    def.nx = def.ny = 16;
+    def.jitter = 0.002;
+    def.speed = 0.01;
+    const auto disks = lattice_disks(def);
+    Scene s = build_scene(set, {grain, wall}, disks, box_walls(outline(disks), 2e-3, 1));
+    s.step(1);
+    s.wall(3).velocity = {0.0, -0.05};   // the top wall compresses the packing
+    s.step(5000);
+    s.wall(3).velocity = {0.0, 0.0};
+    ASSERT_GT(s.contact_count(), 400u);
+    const char* names[] = {"floor slides", "floor stopped", "floor started again"};
+    const Vec2 velocities[] = {{0.05, 0.0}, {0.0, 0.0}, {0.05, 0.0}};
+    for (int phase = 0; phase < 3; ++phase) {
+        const double dissipated0 = s.energy().dissipated(), imbalance0 = settled_imbalance(s);
+        s.wall(2).velocity = velocities[phase];
+        s.step(4000);
+        const double dissipated = s.energy().dissipated() - dissipated0;
+        const double imbalance = settled_imbalance(s) - imbalance0;
+        std::printf("%s: dissipated %.6g J, imbalance %.4g J\n", names[phase], dissipated, imbalance);
+        ASSERT_GT(dissipated, 0.0);
+        report("|imbalance| / dissipated over the phase", std::fabs(imbalance) / dissipated, 0.0, 1e-2);
+        EXPECT_LT(std::fabs(imbalance), 1e-2 * dissipated) << names[phase];
+    }
+}
+
+}  // namespace
+}  // namespace grainlab::testing
