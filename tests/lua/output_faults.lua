@@ -9,3 +9,6 @@ check.fails(function() scene:history{file = "/proc/grainlab-no-such-dir/h.h5"} e
             "unwritable history")
 check.fails(function() scene:checkpoint("/proc/grainlab-no-such-dir/c.h5") end, "/proc/grainlab-no-such-dir",
             "unwritable checkpoint")
+-- The autosave's folder is checked when it is declared, not at the first autosave hours later.
+check.fails(function() scene:autosave{file = "/proc/grainlab-no-such-dir/c.h5", every = 1000000} end,
+            "autosave file '/proc/grainlab-no-such-dir/c.h5': cannot create the folder", "unwritable autosave")
