@@ -194,7 +194,10 @@ TEST(Energy, BalanceClosesWithMovingWallFrictionAndViscousDamping) {
     EXPECT_LT(std::fabs(e.imbalance()), 1e-2 * scale);   // the spec's 1%
 }
 
-TEST(Energy, BalanceClosesAtAutomaticStepForCompressedPacking) {
+// A 16 x 16 lattice of jittered disks in a box, at the automatic step, with
+// every loss on: gravity, local damping, friction (walls 0.3), viscous damping.
+// `driven`: one disk driven through the packing at a held velocity.
+Scene lattice_packing(bool driven) {
     SceneSettings set;   // automatic step
     set.track_energy = true;
     set.gravity = {0.0, -9.81};
@@ -208,9 +211,13 @@ TEST(Energy, BalanceClosesAtAutomaticStepForCompressedPacking) {
     def.jitter = 0.002;
     def.speed = 0.01;
     auto disks = lattice_disks(def);
+    if (driven) disks[120].vx = 0.02, disks[120].vy = 0.0, disks[120].fixity = kFixX | kFixY;
+    return build_scene(set, {grain, wall}, disks, box_walls(outline(disks), 2e-3, 1));
+}
+
+TEST(Energy, BalanceClosesAtAutomaticStepForCompressedPacking) {
     // One disk driven through the packing at a held velocity: boundary work.
-    disks[120].vx = 0.02, disks[120].vy = 0.0, disks[120].fixity = kFixX | kFixY;
-    Scene s = build_scene(set, {grain, wall}, disks, box_walls(outline(disks), 2e-3, 1));
+    Scene s = lattice_packing(true);
     s.step(1);
     s.wall(3).velocity = {0.0, -0.05};   // the top wall compresses the packing
     s.step(20000);
@@ -230,11 +237,6 @@ TEST(Energy, BalanceClosesAtAutomaticStepForCompressedPacking) {
     EXPECT_LT(std::fabs(e.imbalance()), 1e-2 * e.dissipated());
 }
 
-}  // namespace
-}  // namespace grainlab::testing
-
-namespace grainlab::testing {
-namespace {
 
 // The ledger's imbalance without its end term: after step n the wall work
 // holds the first half of the trapezoid of the move made in that step,
@@ -259,20 +261,7 @@ double settled_imbalance(const Scene& s) {
 // held to the spec's 1% of what it dissipated (measured: a few 1e-4 after the
 // fix, 41% for the stop before it).
 TEST(Energy, BalanceClosesThroughAStopAndStartOfAWall) {
-    SceneSettings set;   // automatic step
-    set.track_energy = true;
-    set.gravity = {0.0, -9.81};
-    set.local_damping = 0.3;
-    Material grain;   // mu 0.5
-    grain.damping_ratio = 0.1;
-    Material wall;
-    wall.friction = 0.3;
-    LatticeDef def;
-    def.nx = def.ny = 16;
-    def.jitter = 0.002;
-    def.speed = 0.01;
-    const auto disks = lattice_disks(def);
-    Scene s = build_scene(set, {grain, wall}, disks, box_walls(outline(disks), 2e-3, 1));
+    Scene s = lattice_packing(false);
     s.step(1);
     s.wall(3).velocity = {0.0, -0.05};   // the top wall compresses the packing
     s.step(5000);

@@ -88,11 +88,6 @@ TEST(Fill, ImpossibleFillThrowsNamingFill) {
     EXPECT_THROW(fill_disks(s, f), InputError);
 }
 
-}  // namespace
-}  // namespace grainlab::testing
-
-namespace grainlab::testing {
-namespace {
 
 // A count whose disks cannot fit in this process's memory is refused before
 // anything is placed (it used to grow the scene until std::bad_alloc).
