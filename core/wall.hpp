@@ -36,6 +36,8 @@ struct Wall {
     double moved_omega = 0.0;
 
     bool moving() const { return velocity.x != 0.0 || velocity.y != 0.0 || omega != 0.0; }
+    // Velocity of the wall's material point at p for the coming move.
+    Vec2 velocity_at(Vec2 p) const { return velocity + omega * perp(p - pivot); }
     // Velocity of the wall's material point at p during its last move.
     Vec2 moved_velocity_at(Vec2 p) const { return moved_velocity + moved_omega * perp(p - pivot); }
     // Advance by dt: translate, then turn about the (moved) pivot.
