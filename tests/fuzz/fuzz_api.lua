@@ -934,8 +934,11 @@ do
 
     -- Fills with absurd counts or regions (bad_alloc / ASan abort; signed
     -- overflow in the occupancy grid).
-    expect_error("fill count 2^40", "placed only", s2.fill, s2, {region = {0, 0, 5e-3, 5e-3}, count = 2 ^ 40,
-                                                                   radius = 1e-3})
+    -- 2^40 disks cannot fit in memory: refused before placing any.
+    expect_error("fill count 2^40", "needs at least", s2.fill, s2, {region = {0, 0, 5e-3, 5e-3}, count = 2 ^ 40,
+                                                                      radius = 1e-3})
+    expect_error("fill count 2^20 in a small region", "placed only", s2.fill, s2,
+                 {region = {0, 0, 5e-3, 5e-3}, count = 2 ^ 20, radius = 1e-3})
     expect_error("fill infinite region", "region", s2.fill, s2, {region = {-INF, 0, INF, 1}, count = 3,
                                                                    radius = 1e-3})
     expect_error("fill 1e300 region", "region", s2.fill, s2, {region = {-1e300, 0, 1e300, 1}, count = 3,
