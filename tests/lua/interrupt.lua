@@ -3,12 +3,18 @@
 local p = grainlab.params{exe = "", dir = "."}
 local child = arg[0]:gsub("interrupt%.lua$", "interrupt_child.lua")
 os.remove(p.dir .. "/interrupt-checkpoint.h5")
-local cmd = string.format("timeout -s INT 3 %q %q dir=%q 2>&1", p.exe, child, p.dir)
+-- The child says when it runs (a fixed delay fails on a loaded machine); a
+-- child still alive 60 s after its start is stopped by timeout (exit 124 or 137).
+local cmd = string.format("exec timeout -k 2 60 %q %q dir=%q 2>&1", p.exe, child, p.dir)
 local pipe = assert(io.popen(cmd))
+local first = pipe:read("l") or ""
+local pid = first:match("^running (%d+)")
+if not pid then error("the child did not start running:\n" .. first .. (pipe:read("a") or "")) end
+os.execute("kill -INT " .. pid)
 local out = pipe:read("a")
-local ok, how, code = pipe:close()
-if ok or code ~= 124 then error("expected the child to be interrupted by timeout (124), got " .. tostring(code) .. "\n" .. out) end
-if not out:find("interrupted by signal 2 at step", 1, true) then error("no interruption message:\n" .. out) end
+local _, how, code = pipe:close()
+if how ~= "exit" or code ~= 130 then error("expected the child to stop with 130 after SIGINT, got " .. tostring(code) .. "\n" .. out) end
+if not out:find("interrupted by signal 2", 1, true) then error("no interruption message:\n" .. out) end
 local scene = grainlab.restore(p.dir .. "/interrupt-checkpoint.h5")
 if scene:steps() == 0 then error("the checkpoint holds step 0") end
 local dump = assert(io.popen("h5dump -d /history/step " .. p.dir .. "/interrupt-history.h5 2>&1")):read("a")
