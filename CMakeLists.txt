@@ -10,11 +10,15 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Developer mode (tools/build.sh, tools/test.sh and the presets set it): the
+# tests, the benchmarks and warnings as errors. Off, a plain configure builds
+# the executable alone and needs neither GoogleTest nor Google Benchmark.
+option(GRAINLAB_DEVELOPER "Developer mode: tests, benchmarks, -Werror" OFF)
 option(GRAINLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRAINLAB_NATIVE "Tune for the building machine (-march=native)" ON)
-option(GRAINLAB_WERROR "Treat warnings as errors" OFF)
-option(GRAINLAB_TESTS "Build the tests" ON)
-option(GRAINLAB_BENCH "Build the benchmarks" ON)
+option(GRAINLAB_WERROR "Treat warnings as errors" ${GRAINLAB_DEVELOPER})
+option(GRAINLAB_TESTS "Build the tests" ${GRAINLAB_DEVELOPER})
+option(GRAINLAB_BENCH "Build the benchmarks" ${GRAINLAB_DEVELOPER})
 
 # Warnings for our own targets only (third-party headers come in as SYSTEM).
 add_library(grainlab_warnings INTERFACE)
@@ -34,9 +38,13 @@ endif()
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(lua-bindings)
+# Namespaced names, for a project that adds grainlab as a subdirectory.
+add_library(grainlab::core ALIAS grainlab_core)
+add_library(grainlab::io ALIAS grainlab_io)
+add_library(grainlab::lua ALIAS grainlab_lua)
 
 if(GRAINLAB_TESTS)
-  enable_testing()
+  include(CTest)
   add_subdirectory(tests)
 endif()
 if(GRAINLAB_BENCH)
@@ -47,6 +55,9 @@ endif()
 # P/bin and everything it reads at run time under P/share/grainlab (the
 # executable looks there, relative to itself: lua-bindings/main.cpp).
 include(GNUInstallDirs)
+# `cmake --install` and cpack install what is built; they do not build all
+# (the tests and benchmarks) first.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
 set(grainlab_share ${CMAKE_INSTALL_DATADIR}/grainlab)
 install(TARGETS grainlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY scripts/ DESTINATION ${grainlab_share}/scripts PATTERN "__pycache__" EXCLUDE)

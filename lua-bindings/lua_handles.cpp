@@ -286,12 +286,9 @@ int clump_members(lua_State* L) {
     for (std::uint32_t m = c.first[k]; m < c.first[k + 1]; ++m) {
         const DiskKin& q = d.kin[c.member_row[m]];
         lua_createtable(L, 0, 3);
-        lua_pushnumber(L, q.x);
-        lua_setfield(L, -2, "x");
-        lua_pushnumber(L, q.y);
-        lua_setfield(L, -2, "y");
-        lua_pushnumber(L, q.r);
-        lua_setfield(L, -2, "radius");
+        set_number(L, "x", q.x);
+        set_number(L, "y", q.y);
+        set_number(L, "radius", q.r);
         lua_rawseti(L, -2, lua_Integer(m - c.first[k] + 1));
     }
     return 1;
@@ -328,12 +325,9 @@ int template_properties(lua_State* L) {
     Handle& h = check_handle(L, 1, kTemplateType, "template:properties");
     const ClumpTemplate& t = h.session->scene.clump_templates().at(h.id);
     lua_createtable(L, 0, 4);
-    lua_pushnumber(L, t.area);
-    lua_setfield(L, -2, "area");
-    lua_pushnumber(L, t.polar_moment);
-    lua_setfield(L, -2, "polar_moment");
-    lua_pushnumber(L, t.equal_area_radius);
-    lua_setfield(L, -2, "equal_area_radius");
+    set_number(L, "area", t.area);
+    set_number(L, "polar_moment", t.polar_moment);
+    set_number(L, "equal_area_radius", t.equal_area_radius);
     lua_pushinteger(L, lua_Integer(t.members.size()));
     lua_setfield(L, -2, "members");
     return 1;

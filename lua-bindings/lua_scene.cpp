@@ -771,11 +771,6 @@ int scene_energy(lua_State* L) {
     return 1;
 }
 
-void set_number(lua_State* L, const char* key, double value) {
-    lua_pushnumber(L, value);
-    lua_setfield(L, -2, key);
-}
-
 // scene:contacts() -> {{a =, b = or wall =, x =, y =, nx =, ny =, fn =, fs =, overlap =,
 // rolling =, sliding =}, ...}: every contact now, in the order scene:stress sums them.
 int scene_contacts(lua_State* L) {

@@ -153,6 +153,11 @@ Vec2 to_vec2(lua_State* L, int index, const std::string& what) {
     return {c[0], c[1]};
 }
 
+void set_number(lua_State* L, const char* key, double value) {
+    lua_pushnumber(L, value);
+    lua_setfield(L, -2, key);
+}
+
 void push_vec2(lua_State* L, Vec2 v) {
     lua_createtable(L, 2, 0);
     lua_pushnumber(L, v.x);

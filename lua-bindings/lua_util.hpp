@@ -76,6 +76,8 @@ private:
 // {x, y} or {x = .., y = ..} at `index` as a Vec2; `what` names it in errors.
 Vec2 to_vec2(lua_State* L, int index, const std::string& what);
 void push_vec2(lua_State* L, Vec2 v);
+// t[key] = value for the table on top of the stack.
+void set_number(lua_State* L, const char* key, double value);
 
 // A userdata type with a metatable registered under `name`.
 void* check_udata(lua_State* L, int index, const char* name, const char* what);

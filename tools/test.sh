@@ -7,8 +7,8 @@ cd "$(dirname "$0")/.."
 mode=${1:-release}
 jobs=$(nproc)
 case "$mode" in
-  release)  dir=build;          flags=(-DCMAKE_BUILD_TYPE=Release -DGRAINLAB_WERROR=ON) ;;
-  sanitize) dir=build-sanitize; flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRAINLAB_SANITIZE=ON -DGRAINLAB_BENCH=OFF -DGRAINLAB_WERROR=ON) ;;
+  release)  dir=build;          flags=(-DCMAKE_BUILD_TYPE=Release -DGRAINLAB_DEVELOPER=ON -DGRAINLAB_WERROR=ON) ;;
+  sanitize) dir=build-sanitize; flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRAINLAB_DEVELOPER=ON -DGRAINLAB_SANITIZE=ON -DGRAINLAB_BENCH=OFF -DGRAINLAB_WERROR=ON) ;;
   *) echo "usage: tools/test.sh [release|sanitize]" >&2; exit 2 ;;
 esac
 mkdir -p "$dir"

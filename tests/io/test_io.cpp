@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -496,18 +497,17 @@ TEST_F(IoTest, AttributesRoundTripAndCanBeReplacedLater) {
     expect_rows(file.id, 5);
 }
 
-TEST_F(IoTest, KilledWriterLeavesFlushedRowsReadable) {
-    const std::string path = (dir / "history.h5").string();
+namespace {
+
+// Runs `write` in a child process, which must end by raising SIGKILL while
+// its files are open (before their destructors close them).
+void in_killed_child(const std::function<void()>& write) {
     const pid_t child = ::fork();
     ASSERT_GE(child, 0);
     if (child == 0) {
-        // No gtest macros here: the child only writes, then dies unclosed.
+        // No gtest macros here: the child only writes, then dies.
         try {
-            Hdf5History history(path, {"time", "energy", "load"});
-            append_rows(history, 100);
-            history.flush();
-            append_rows(history, 10);  // buffered only: lost with the process
-            std::raise(SIGKILL);
+            write();
         } catch (...) {
         }
         ::_exit(2);
@@ -515,6 +515,19 @@ TEST_F(IoTest, KilledWriterLeavesFlushedRowsReadable) {
     int status = 0;
     ASSERT_EQ(::waitpid(child, &status, 0), child);
     ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "child status " << status;
+}
+
+}  // namespace
+
+TEST_F(IoTest, KilledWriterLeavesFlushedRowsReadable) {
+    const std::string path = (dir / "history.h5").string();
+    in_killed_child([&] {
+        Hdf5History history(path, {"time", "energy", "load"});
+        append_rows(history, 100);
+        history.flush();
+        append_rows(history, 10);  // buffered only: lost with the process
+        std::raise(SIGKILL);
+    });
 
     // The file still carries the writer's mark, so it opens as a SWMR reader.
     H5Id file{H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose};
@@ -538,25 +551,16 @@ std::string column_text(hid_t file, const std::string& column, const char* name)
 // column is stored as int64.
 TEST_F(IoTest, ColumnMetadataAndRootAttributesSurviveAKill) {
     const std::string path = (dir / "history.h5").string();
-    const pid_t child = ::fork();
-    ASSERT_GE(child, 0);
-    if (child == 0) {
-        try {
-            Hdf5History history(path,
-                                {{"step", "1", "steps taken", true},
-                                 {"time", "s", "simulated time", false},
-                                 {"load", "", "", false}},
-                                {{"script", std::string("/tmp/run.lua")}, {"param.seed", 7.0}});
-            for (int i = 0; i < 70; ++i) history.append({double(10 * i), 0.5 * i, 1.0});
-            history.flush();
-            std::raise(SIGKILL);
-        } catch (...) {
-        }
-        ::_exit(2);
-    }
-    int status = 0;
-    ASSERT_EQ(::waitpid(child, &status, 0), child);
-    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "child status " << status;
+    in_killed_child([&] {
+        Hdf5History history(path,
+                            {{"step", "1", "steps taken", true},
+                             {"time", "s", "simulated time", false},
+                             {"load", "", "", false}},
+                            {{"script", std::string("/tmp/run.lua")}, {"param.seed", 7.0}});
+        for (int i = 0; i < 70; ++i) history.append({double(10 * i), 0.5 * i, 1.0});
+        history.flush();
+        std::raise(SIGKILL);
+    });
 
     H5Id file{H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose};
     ASSERT_GE(file.id, 0);

@@ -41,12 +41,23 @@ add_test(NAME lua_checkpoint COMMAND grainlab ${lua_dir}/checkpoint.lua dir=${CM
          WORKING_DIRECTORY ${lua_dir})
 expect(guard_domain guard_domain.lua "" fail "step [0-9]+: body [0-9]+ left the domain at")
 add_test(NAME lua_output_faults COMMAND grainlab ${lua_dir}/output_faults.lua WORKING_DIRECTORY ${lua_dir})
-# The reference hash was recorded with the default (-march=native) build; the
-# sanitizer build targets baseline x86-64, whose arithmetic differs in the
-# last bits, so it has no reference to compare with.
+# The reference hash depends on whether the target has fused multiply-add
+# (the compiler then contracts a*b+c): -march=native on an FMA CPU, or not
+# (baseline x86-64, as the sanitizer build). Each class has its recorded hash.
+include(CheckCXXSourceCompiles)
+unset(grainlab_target_has_fma CACHE)   # the flags may differ from the last configure
 if(GRAINLAB_NATIVE AND NOT GRAINLAB_SANITIZE)
-  add_test(NAME lua_reference_hash COMMAND grainlab ${lua_dir}/reference_hash.lua WORKING_DIRECTORY ${lua_dir})
+  set(CMAKE_REQUIRED_FLAGS -march=native)
 endif()
+check_cxx_source_compiles("#ifndef __FMA__\n#error no FMA\n#endif\nint main() { return 0; }" grainlab_target_has_fma)
+unset(CMAKE_REQUIRED_FLAGS)
+if(grainlab_target_has_fma)
+  set(fp_class fma)
+else()
+  set(fp_class plain)
+endif()
+add_test(NAME lua_reference_hash COMMAND grainlab ${lua_dir}/reference_hash.lua fp=${fp_class}
+         WORKING_DIRECTORY ${lua_dir})
 add_test(NAME lua_interrupt COMMAND grainlab ${lua_dir}/interrupt.lua exe=${exe} dir=${CMAKE_CURRENT_BINARY_DIR})
 
 # Outputs on a full disk (a link to /dev/full): the error, the previous

@@ -2,7 +2,7 @@
 -- the work of whoever changes it). In free flight the leapfrog ledger is
 -- exact, so the imbalance must stay at round-off through three changes of
 -- gravity; unbooked, it would be minus the booked work.
-local scene = grainlab.scene{gravity = {0, -9.81}, dt = 1e-5, track_energy = true}
+local scene = grainlab.scene{gravity = {0, -9.81}, dt = 5e-6, track_energy = true}
 local m = scene:material{density = 2650}
 scene:disk{x = 0, y = 0, radius = 1e-3, vx = 0.3, vy = 0.2, material = m}
 scene:clump{template = scene:clump_template{delta = 1.10}, x = 0.05, y = 0, radius = 1e-3, angle = 0.4,

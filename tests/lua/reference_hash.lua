@@ -1,8 +1,13 @@
 -- A recorded reference state: a fixed scene must give this exact state hash.
 -- It changes when the physics or the summation order changes on purpose (then
--- record the new value here) or when the build targets another CPU
--- (-march=native changes floating-point contraction).
-local reference = "0f2e1ca83e4d1ead"
+-- record the new values here: `grainlab reference_hash.lua fp=fma record=true`
+-- in each build) and with the floating-point class of the build: a target with
+-- fused multiply-add (-march=native on x86-64-v3 and later CPUs) lets the
+-- compiler contract a*b+c, baseline x86-64 (the sanitizer build) does not.
+-- tests/lua/CMakeLists.txt detects the class and passes it as fp=.
+local p = grainlab.params{fp = "fma", record = false}
+local references = {fma = "0f2e1ca83e4d1ead", plain = "a07964666fdef24a"}
+local reference = references[p.fp] or error("fp must be fma or plain, got " .. p.fp)
 local scene = grainlab.scene{gravity = {0, -9.81}, local_damping = 0.7}
 scene:material{friction = 0.5, rolling_friction = 0.1}
 scene:box{xmin = 0, ymin = 0, xmax = 0.02, ymax = 0.03}
@@ -11,6 +16,8 @@ local t = scene:clump_template{delta = 1.1}
 scene:fill{region = {0, 0, 0.02, 0.03}, count = 20, radius = {0.75e-3, 1e-3}, template = t, seed = 12}
 scene:step(5000)
 local hash = scene:state_hash()
-if reference == "REFERENCE" then print(hash) return end
-if hash ~= reference then error("state hash " .. hash .. " differs from the reference " .. reference) end
-print("reference hash: ok " .. hash)
+if p.record then print(hash) return end
+if hash ~= reference then
+    error("state hash " .. hash .. " differs from the " .. p.fp .. " reference " .. reference)
+end
+print("reference hash (" .. p.fp .. "): ok " .. hash)
