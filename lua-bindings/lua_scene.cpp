@@ -313,11 +313,7 @@ int scene_stress(lua_State* L) {
     Session& s = self(L, "scene:stress");
     const double area = luaL_checknumber(L, 2);
     require(area > 0, "scene:stress", "area", "> 0", area);
-    const StressTensor t = contact_stress(s.scene, area);
-    lua_pushnumber(L, t.xx);
-    lua_pushnumber(L, t.yy);
-    lua_pushnumber(L, 0.5 * (t.xy + t.yx));
-    return 3;
+    return push_stress(L, contact_stress(s.scene, area));
 }
 
 // scene:overlaps() -> {max =, mean =, contacts =}: disk-disk overlaps over the smaller radius.

@@ -22,6 +22,13 @@
 
 namespace grainlab::lua {
 
+int push_stress(lua_State* L, const StressTensor& t) {
+    lua_pushnumber(L, t.xx);
+    lua_pushnumber(L, t.yy);
+    lua_pushnumber(L, 0.5 * (t.xy + t.yx));
+    return 3;
+}
+
 namespace {
 
 constexpr const char* kShearCellType = "grainlab.ShearCell";
@@ -100,11 +107,7 @@ int scene_velocity_gradient(lua_State* L) {
 
 int scene_region_stress(lua_State* L) {
     Session& s = check_session(L, 1, "scene:region_stress");
-    const StressTensor t = contact_stress(s.scene, region_arg(L, 2, "scene:region_stress"));
-    lua_pushnumber(L, t.xx);
-    lua_pushnumber(L, t.yy);
-    lua_pushnumber(L, 0.5 * (t.xy + t.yx));
-    return 3;
+    return push_stress(L, contact_stress(s.scene, region_arg(L, 2, "scene:region_stress")));
 }
 
 ShearCell& cell(lua_State* L, const char* where) {

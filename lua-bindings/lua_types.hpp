@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/material.hpp"
+#include "core/measure.hpp"
 #include "lua-bindings/lua_util.hpp"
 #include "lua-bindings/session.hpp"
 
@@ -44,6 +45,10 @@ std::uint32_t read_fixity(lua_State* L, int index, const std::string& where);
 
 // Reads the material options present in `o` into `m` (absent ones keep m's values).
 void read_material(Options& o, Material& m);
+
+// A stress as Lua sees it, scene:stress and scene:region_stress alike:
+// pushes sxx, syy and the symmetric part of sxy; returns 3 (lua_shear.cpp).
+int push_stress(lua_State* L, const StressTensor& t);
 
 int new_scene(lua_State* L);
 int restore_scene(lua_State* L);
