@@ -38,11 +38,25 @@ double ShearCell::rate_factor(double t) const {
 
 double ShearCell::gamma() const { return std::sin(phase); }
 
+namespace {
+void check_rates(const char* where, double omega, double ramp_time) {
+    require(std::isfinite(omega), where, "omega", "finite", omega);
+    require(ramp_time >= 0 && std::isfinite(ramp_time), where, "ramp_time", ">= 0", ramp_time);
+}
+}  // namespace
+
+void restart_shear_cell(ShearCell& c, double omega, double ramp_time) {
+    check_rates("shear cell restart", omega, ramp_time);
+    c.def.omega = omega;
+    c.def.ramp_time = ramp_time;
+    c.elapsed = 0.0;
+    c.running = true;
+}
+
 ShearCell make_shear_cell(const ShearCellDef& def, std::vector<Wall>& walls, std::uint64_t bottom,
                           std::uint64_t right, std::uint64_t top, std::uint64_t left) {
     const char* where = "shear cell";
-    require(std::isfinite(def.omega), where, "omega", "finite", def.omega);
-    require(def.ramp_time >= 0 && std::isfinite(def.ramp_time), where, "ramp_time", ">= 0", def.ramp_time);
+    check_rates(where, def.omega, def.ramp_time);
     require(horizontal(walls[bottom]), where, "bottom", "a horizontal wall, tilted by",
             walls[bottom].b.y - walls[bottom].a.y);
     require(horizontal(walls[top]), where, "top", "a horizontal wall, tilted by", walls[top].b.y - walls[top].a.y);

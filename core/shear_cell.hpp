@@ -70,6 +70,13 @@ struct ShearCell {
 ShearCell make_shear_cell(const ShearCellDef& def, std::vector<Wall>& walls, std::uint64_t bottom,
                           std::uint64_t right, std::uint64_t top, std::uint64_t left);
 
+// Starts the cell's motion afresh from where it stands: w and its ramp from
+// now (elapsed time 0), running. A cell that held a sample at a small lean
+// (the protocol's levelling of the consolidated stress) shears on from that
+// lean without a second cell on the same walls. Throws InputError naming the
+// field.
+void restart_shear_cell(ShearCell& cell, double omega, double ramp_time);
+
 // Set the walls' velocities for the coming step of length dt.
 void apply_shear_cell(ShearCell& cell, std::vector<Wall>& walls, double dt);
 

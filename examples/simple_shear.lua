@@ -60,11 +60,13 @@ local sxx, syy, sxy = scene:stress(measure.geometry(walls).area)
 local theta_consolidated = grainlab.principal(sxx, syy, sxy)
 if theta_consolidated < 0 then theta_consolidated = theta_consolidated + 180 end
 print(string.format("after consolidation (%s, frictionless walls): porosity %.4f, coordination %.2f, Love-Weber "
-                    .. "stress (%.4g, %.4g, %.4g) Pa, theta_sigma %.2f deg", consolidated.ended_by,
-                    consolidated.porosity, scene:coordination(), sxx, syy, sxy, theta_consolidated))
+                    .. "stress (%.4g, %.4g, %.4g) Pa, theta_sigma %.2f deg (%.2f before levelling: lean %.3g "
+                    .. "in %d steps)", consolidated.ended_by, consolidated.porosity, scene:coordination(), sxx, syy,
+                    sxy, theta_consolidated, consolidated.level_theta_before, consolidated.level_gamma,
+                    consolidated.level_steps))
 
 local run = simple_shear.start{scene = scene, walls = walls, lateral = lateral, vertical = vertical,
-                               sigma_v = p.sigma_v, inertial_number = p.inertial_number, diameter = diameter,
+                               cell = consolidated.cell, sigma_v = p.sigma_v, inertial_number = p.inertial_number, diameter = diameter,
                                density = density, ramp_gamma = p.ramp}
 local shear_steps = math.floor(math.asin(p.final_gamma) / run.omega / scene:dt())
 scene:vtk{dir = out, name = "simple_shear", every = math.max(1, shear_steps // p.frames)}
@@ -98,7 +100,11 @@ for k, v in pairs(r) do attributes[k] = v end
 for k, v in pairs(simple_shear.definitions) do attributes["definition_" .. k] = v end
 attributes.definition_theta = "atan2(2 s_xy, s_xx - s_yy) / 2 [deg] as an inclination in [0, 180): angle from +x to the major "
     .. "(most compressive) principal direction; compression positive for stress and strain rate"
-attributes.definition_theta_sigma_consolidated = "theta of the Love-Weber stress after consolidation [deg], in [0, 180)"
+attributes.definition_consolidation_level = "levelling after consolidation: the side walls leaned by consolidation_level_gamma "
+    .. "(lateral servo off, sigma_v held) until theta_sigma was within 0.5 deg of 90 at three checks 50 steps apart; "
+    .. "_theta_before/_after [deg], _sxx_before/_after the Love-Weber s_xx [Pa], _steps, _converged"
+attributes.definition_theta_sigma_consolidated = "theta of the Love-Weber stress after consolidation and levelling "
+    .. "[deg], in [0, 180)"
 attributes.definition_gamma = "sin(w t) = tan(phi), phi the side walls' counter-clockwise tilt from the vertical"
 grainlab.write_attributes(out .. "/history.h5", attributes)
 local plot = string.format("/usr/bin/python3 %q %q %q", grainlab.scripts_dir .. "/plot_simple_shear.py",

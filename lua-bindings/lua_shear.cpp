@@ -140,6 +140,15 @@ int cell_set_omega(lua_State* L) {
     cell(L, "cell:set_omega").def.omega = w;
     return 0;
 }
+// cell:restart{omega =, ramp_time = 0}: w and its ramp from now, running.
+int cell_restart(lua_State* L) {
+    ShearCell& c = cell(L, "cell:restart");
+    Options o(L, 2, "cell:restart");
+    const double w = o.number("omega"), ramp = o.number("ramp_time", 0.0);
+    o.done();
+    restart_shear_cell(c, w, ramp);
+    return 0;
+}
 // cell:hold(true) stops the shear (gamma stays); hold(false) resumes it.
 int cell_hold(lua_State* L) {
     luaL_checktype(L, 2, LUA_TBOOLEAN);
@@ -189,6 +198,7 @@ void register_shear(lua_State* L) {
                                      {"omega", guarded<cell_omega>},
                                      {"set_omega", guarded<cell_set_omega>},
                                      {"hold", guarded<cell_hold>},
+                                     {"restart", guarded<cell_restart>},
                                      {"geometry", guarded<cell_geometry>},
                                      {"boundary_gradient", guarded<cell_boundary_gradient>},
                                      {nullptr, nullptr}};

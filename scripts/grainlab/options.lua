@@ -16,7 +16,7 @@
 --   "examples/x.lua:12: sample.generate: unknown option 'radisu' (known: count, material, ...)"
 -- Types: number, integer, string, boolean, table, function, range ({lo, hi}),
 -- region ({x0, y0, x1, y1}), walls (a box: left, right, bottom, top), and
--- the grainlab handles scene, material, wall, servo, template. A field's
+-- the grainlab handles scene, material, wall, servo, template, shear_cell. A field's
 -- `check` is a predicate with a `must` text (options.open, options.above,
 -- options.at_least build the common ones); `one_of` lists the allowed values.
 -- options.fail(where, message) raises any other error at the caller.
@@ -58,7 +58,8 @@ end
 options.describe = describe
 
 local handles = {scene = "grainlab.Scene", material = "grainlab.Material", wall = "grainlab.Wall",
-                 servo = "grainlab.Servo", template = "grainlab.ClumpTemplate"}
+                 servo = "grainlab.Servo", template = "grainlab.ClumpTemplate",
+                 shear_cell = "grainlab.ShearCell"}
 
 local function handle_of(v, name)
     local mt = type(v) == "userdata" and getmetatable(v)

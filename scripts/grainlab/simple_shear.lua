@@ -5,7 +5,8 @@
 -- is computed by the core every step) and a servo holds sigma_v on them.
 --   local simple_shear = require("grainlab.simple_shear")
 --   local lateral, vertical, c = simple_shear.consolidate{scene =, walls =, sigma_v = 1.2e6, sigma_h = 0.8e6}
---   local run = simple_shear.start{scene =, walls =, lateral =, vertical =, inertial_number =, diameter =, density =}
+--   local run = simple_shear.start{scene =, walls =, lateral =, vertical =, cell = c.cell, inertial_number =,
+--                                  diameter =, density =}
 --   local rows, report = simple_shear.advance(run, {final_gamma = 0.25, history = "h.h5"})
 --   local r = simple_shear.results(rows)        -- non-coaxiality at 1, 2, 5, 10, 25%, peak tau/sigma_v, dilatancy
 --   scene:checkpoint(file, simple_shear.state(run)); ... simple_shear.resume(restored, grainlab.restore(file))
@@ -23,7 +24,15 @@
 --     the bodies' velocities in the inner region (the cell shrunk by `band`).
 --   non-coaxiality = theta_sigma - theta_strain_rate, folded into (-90, 90].
 --
--- start{scene, walls, lateral, vertical, sigma_v = 1.2e6, inertial_number | omega,
+-- consolidate{scene, walls, sigma_v = 1.2e6, sigma_h = 0.8e6, wall_material, level = true,
+--             level_tolerance = 0.5, level_steps = 20000, and biaxial.consolidate's options}
+--   The biaxial protocol's consolidation to {sigma_h, sigma_v}, then (level)
+--   the levelling of the packing's residual shear stress: the side walls lean
+--   by the small strain that brings theta_sigma within level_tolerance
+--   degrees of 90 (the report's level_* fields: theta before and after, the
+--   lean gamma, steps, converged, s_xx before and after, the lateral servo
+--   being off meanwhile); c.cell is the shear cell holding that lean, for start.
+-- start{scene, walls, lateral, vertical, cell, sigma_v = 1.2e6, inertial_number | omega,
 --       diameter, density, pressure, ramp_gamma = 0, speed_factor = 10, max_speed,
 --       alpha (the vertical servo's relaxation factor; default: the consolidation's),
 --       band = 2 diameter, sample_every = 20}
@@ -37,7 +46,9 @@
 --   sample's stress fluctuations (force chains buckle), which the servo must
 --   follow faster than the mean dilation: at 300 grains a factor 2 let
 --   sigma_v stray 2.5% from its target, 10 kept it within 0.4%. The lateral servo is
---   disabled: the side walls move with the cell.
+--   disabled: the side walls move with the cell. With `cell` (the
+--   consolidation's, c.cell) the shear goes on from the levelled lean in that
+--   cell; without, a new cell starts from the walls as they stand.
 -- advance(run, {final_gamma = 0.25, record_every, history, stress_tolerance = 0.01,
 --         transient_gamma = 0.01, on_stress = "warn" | "stop", quiet})
 --   Runs until gamma reaches final_gamma (tested every step). sigma_v (the
@@ -74,7 +85,60 @@ local consolidate_spec = {
     hold = {type = "integer"}, unbalanced = {type = "number"}, kinetic = {type = "number"},
     check_every = {type = "integer"}, max_steps = {type = "integer"}, on_limit = {type = "string"},
     quiet = {type = "boolean"},
+    level = {type = "boolean", default = true},
+    level_tolerance = {type = "number", default = 0.5, check = options.open(0, 45)},
+    level_steps = {type = "integer", default = 20000, check = options.at_least(1)},
 }
+
+-- Degrees of the major principal direction of the sample's Love-Weber stress
+-- as an inclination in [0, 180) (90: vertical), and the tensor.
+local function stress_direction(scene, walls)
+    local sxx, syy, sxy = scene:stress(measure.geometry(walls).area)
+    local theta = grainlab.principal(sxx, syy, sxy)
+    if theta < 0 then theta = theta + 180 end
+    return theta, sxx, syy, sxy
+end
+
+-- Levelling. A consolidated packing keeps a residual shear stress: with
+-- frictionless walls, a couple of the top and bottom walls' normal forces
+-- off their mid-points balanced by the side walls' (a 5148-grain sample came
+-- out 3-4 degrees off the vertical, a 600-grain one 1 degree). The cell's
+-- side walls then lean by the small strain that removes it (a shear servo on
+-- the Love-Weber s_xy: w = -s_xy / (G tau)), with the lateral servo off and
+-- the vertical one holding sigma_v, until theta_sigma is within `tolerance`
+-- degrees of 90 at three checks in a row. G is a low guess of the packing's
+-- shear modulus, 5 p (21 p was measured at 600 grains): the check interval is
+-- 50 steps and tau = 1000 steps, so each check removes 1 - 0.05 G_true / G of
+-- the residual, stable for any G_true below 40 x the guess. |w| is capped so
+-- that the lean grows at most 1e-3 in 2000 steps (a quasi-static motion: the
+-- strains involved are ~1e-4). Returns the cell held at its lean (nil when
+-- nothing needed levelling) and a report.
+local function level_shear_stress(scene, walls, lateral, tolerance, max_steps)
+    local theta, sxx, syy, sxy = stress_direction(scene, walls)
+    local report = {theta_before = theta, theta_after = theta, gamma = 0, steps = 0, converged = true,
+                    sxx_before = sxx, sxx_after = sxx}
+    if math.abs(theta - 90) <= tolerance then return nil, report end
+    lateral:set{enabled = false}
+    for _, name in ipairs{"left", "right"} do walls[name]:set_velocity(0, 0) end
+    local cell = scene:shear_cell{bottom = walls.bottom, right = walls.right, top = walls.top, left = walls.left,
+                                  omega = 0}
+    local every, tau = 50, 1000 * scene:dt()
+    local shear_modulus = 5 * 0.5 * (sxx + syy)
+    local w_max = 5e-7 / scene:dt()
+    local within, steps = 0, 0
+    while within < 3 do
+        if steps >= max_steps then report.converged = false; break end
+        cell:set_omega(math.max(-w_max, math.min(w_max, -sxy / (shear_modulus * tau))))
+        scene:run{steps = every}
+        steps = steps + every
+        theta, sxx, syy, sxy = stress_direction(scene, walls)
+        within = math.abs(theta - 90) <= tolerance and within + 1 or 0
+    end
+    cell:set_omega(0)
+    cell:hold(true)
+    report.theta_after, report.gamma, report.steps, report.sxx_after = theta, cell:gamma(), steps, sxx
+    return cell, report
+end
 
 -- Anisotropic consolidation: the biaxial protocol's, with stress {sigma_h, sigma_v}
 -- (per-wall stress and quiescence criteria: grainlab.biaxial). With
@@ -87,14 +151,28 @@ function simple_shear.consolidate(opts)
     local o = options.check("simple_shear.consolidate", opts, consolidate_spec)
     local pass = {}
     for k, v in pairs(o) do
-        if k ~= "sigma_v" and k ~= "sigma_h" and k ~= "wall_material" then pass[k] = v end
+        if k ~= "sigma_v" and k ~= "sigma_h" and k ~= "wall_material" and not k:find("^level") then pass[k] = v end
     end
     pass.stress = {o.sigma_h, o.sigma_v}
-    if not o.wall_material then return biaxial.consolidate(pass) end
+    local function consolidate_and_level()
+        local lateral, vertical, report = biaxial.consolidate(pass)
+        if o.level then
+            local cell, levelled = level_shear_stress(o.scene, o.walls, lateral, o.level_tolerance, o.level_steps)
+            report.cell = cell
+            for k, v in pairs(levelled) do report["level_" .. k] = v end
+            if not levelled.converged then
+                warn(string.format(": simple_shear.consolidate: levelling did not bring theta_sigma within %g degrees "
+                                   .. "of 90 in %d steps (%.2f now)", o.level_tolerance, levelled.steps,
+                                   levelled.theta_after))
+            end
+        end
+        return lateral, vertical, report
+    end
+    if not o.wall_material then return consolidate_and_level() end
     local saved = restore.save{materials = {o.wall_material}}
     local lateral, vertical, report = restore.protect({materials = {o.wall_material}}, function()
         o.wall_material:set{friction = 0}
-        return biaxial.consolidate(pass)
+        return consolidate_and_level()
     end)
     saved:restore()
     report.walls = "frictionless during consolidation"
@@ -118,6 +196,7 @@ local start_spec = {
     alpha = {type = "number", check = options.open(0, 2)},
     band = {type = "number", check = options.at_least(0)},
     sample_every = {type = "integer", default = 20, check = options.at_least(1)},
+    cell = {type = "shear_cell"},
 }
 
 -- The walls' order in scene:walls() (scene:box makes them bottom, right, top, left).
@@ -228,8 +307,13 @@ function simple_shear.start(opts)
         o.lateral:set{enabled = false}
         o.vertical:set{stress = o.sigma_v, max_speed = max_speed, alpha = o.alpha, enabled = true}
         for _, name in ipairs{"left", "right"} do walls[name]:set_velocity(0, 0) end
-        run.cell = scene:shear_cell{bottom = walls.bottom, right = walls.right, top = walls.top, left = walls.left,
-                                    omega = w, ramp_time = ramp_time}
+        if o.cell then
+            o.cell:restart{omega = w, ramp_time = ramp_time}
+            run.cell = o.cell
+        else
+            run.cell = scene:shear_cell{bottom = walls.bottom, right = walls.right, top = walls.top,
+                                        left = walls.left, omega = w, ramp_time = ramp_time}
+        end
     end)
     return attach(run)
 end

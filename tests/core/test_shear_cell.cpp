@@ -109,6 +109,35 @@ TEST(ShearCell, CornersFollowTheAnalyticPathAndTheCellStaysClosed) {
     EXPECT_LT(worst_vel, w * w * set.dt * H + 1e-12);
 }
 
+// A cell that leant to a small strain, held, and restarted with another w
+// and a ramp (the protocol's levelling, then the shear) goes on from its lean:
+// gamma = sin(phase_0 + w t^2 / (2 t_r)) through the ramp, the measured lean
+// equal to it, and its elapsed time counted from the restart.
+TEST(ShearCell, RestartGoesOnFromTheHeldLean) {
+    SceneSettings set;
+    set.dt = 1e-5;
+    Cell c = make_cell(set, 0.12, 0.12, 0.03);
+    ShearCellDef def;
+    def.bottom = c.bottom, def.right = c.right, def.top = c.top, def.left = c.left;
+    def.omega = -0.05;   // lean backwards first, as a levelling may
+    const std::uint32_t k = c.scene.add_shear_cell(def);
+    c.scene.step(400);
+    const double phase0 = -0.05 * 400 * set.dt;
+    EXPECT_NEAR(c.scene.shear_cell(k).phase, phase0, 1e-15);
+    c.scene.shear_cell(k).running = false;   // held: the lean stays
+    c.scene.step(100);
+    EXPECT_NEAR(c.scene.shear_cell(k).phase, phase0, 1e-15);
+    const double w = 2.0, t_ramp = 0.01;
+    restart_shear_cell(c.scene.shear_cell(k), w, t_ramp);
+    EXPECT_EQ(c.scene.shear_cell(k).elapsed, 0.0);
+    c.scene.step(500);   // half the ramp
+    const double t = 500 * set.dt, g = std::sin(phase0 + 0.5 * w * t * t / t_ramp);
+    EXPECT_NEAR(c.scene.shear_cell(k).gamma(), g, 1e-12);
+    EXPECT_NEAR(shear_cell_geometry(c.scene.shear_cell(k), c.scene.walls()).gamma, g, 1e-9);
+    EXPECT_THROW(restart_shear_cell(c.scene.shear_cell(k), NAN, 0.0), InputError);
+    EXPECT_THROW(restart_shear_cell(c.scene.shear_cell(k), 1.0, -1.0), InputError);
+}
+
 // The boundary velocity gradient: L_xy = (v_top - v_bottom)_x / H, L_yy the
 // same for y, against the analytic rates of the parallelogram (w > 0: the
 // top moves to -x, L_xy < 0).

@@ -2,16 +2,15 @@
 -- examples/simple_shear.lua runs it: disks with rolling resistance in a square
 -- cell with frictional walls, anisotropic consolidation (1.2 / 0.8 MPa), shear
 -- at I = 1e-4. Checks, each against a number:
---   1. after consolidation (frictionless walls) theta_sigma is 90 degrees: the
---      major stress vertical (sigma_v > sigma_h), not 0 or -90. The Love-Weber
---      tensor's shear part is the packing's residual (the walls' normal forces
---      off their mid-points), which at this size tilts theta by several
---      degrees from sample to sample (82.5, 88.1, 92.3, 84.1 seen at 300
---      grains; 90.9 here, 94.6 in the sanitizer build, whose round-off grows
---      another packing): the tolerance is 10 degrees; the issue's 2 degrees
---      is not met even at the paper's size (3.0 and 4.1 degrees for disks and
---      clumps at 5148 grains, seed 1), and the example
---      records theta_sigma after consolidation in its results;
+--   1. after consolidation (frictionless walls) and levelling, theta_sigma is
+--      90 degrees within 2 (the issue's tolerance): the major stress vertical
+--      (sigma_v > sigma_h), not 0 or -90. Without levelling the Love-Weber
+--      tensor keeps the packing's residual shear stress, which tilts theta by
+--      1-4 degrees from sample to sample (82.5, 88.1, 92.3, 84.1 seen at 300
+--      grains; 87.0 and 94.1 at 5148); the levelling leans the side walls by
+--      the small strain that removes it (simple_shear.consolidate): the lean
+--      must be small (below 1e-3; ~3e-4 here, an elastic shear strain) and
+--      sigma_h, unservoed meanwhile, must stay within 1% of its target;
 --   2. sigma_v stays within 1% of its target after the first 1% of shear
 --      (the protocol watches it every step). 600 grains: at 300 a force chain
 --      collapsing moved it 1.65% in one build's round-off (0.34% in another);
@@ -47,10 +46,15 @@ local theta0 = grainlab.principal(sxx, syy, sxy)
 if theta0 < 0 then theta0 = theta0 + 180 end   -- 90 is the same line as -90
 print(string.format("consolidated (%s, %d steps): Love-Weber (%.4g, %.4g, %.4g) Pa, theta_sigma %.3f deg",
                     c.ended_by, c.steps, sxx, syy, sxy, theta0))
-if math.abs(theta0 - 90) > 10 then error(string.format("theta_sigma after consolidation %.3f, want 90 +- 10", theta0)) end
-print(string.format("ok: theta_sigma after consolidation within 10 degrees of 90 (%d grains)", p.count))
+print(string.format("levelling: theta_sigma %.3f -> %.3f deg, lean %.3g in %d steps, s_xx %.4g -> %.4g Pa",
+                    c.level_theta_before, c.level_theta_after, c.level_gamma, c.level_steps, c.level_sxx_before,
+                    c.level_sxx_after))
+if math.abs(theta0 - 90) > 2 then error(string.format("theta_sigma after consolidation %.3f, want 90 +- 2", theta0)) end
+if not (math.abs(c.level_gamma) < 1e-3) then error(string.format("levelling lean %.3g, want below 1e-3", c.level_gamma)) end
+check.near(sxx, 0.8e6, 0.01, "Love-Weber s_xx after levelling / sigma_h target")
+print(string.format("ok: theta_sigma after consolidation and levelling within 2 degrees of 90 (%d grains)", p.count))
 
-local run = simple_shear.start{scene = scene, walls = walls, lateral = lateral, vertical = vertical,
+local run = simple_shear.start{scene = scene, walls = walls, lateral = lateral, vertical = vertical, cell = c.cell,
                                inertial_number = 1e-4, diameter = diameter, density = density, ramp_gamma = 0.002}
 local rows1, r1 = simple_shear.advance(run, {final_gamma = 0.02, quiet = true})
 local file = p.dir .. "/mid_shear.h5"
