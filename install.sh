@@ -17,6 +17,7 @@ packages=(
   libeigen3-dev liblua5.4-dev lua5.4 libhdf5-dev hdf5-tools libvtk9-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-h5py python3-matplotlib python3-numpy
+  parallel   # GNU parallel: the study driver runs its job list with it (examples/study.lua)
 )
 # ParaView for the render script; xvfb gives it a display on a headless machine.
 [ "$with_paraview" -eq 0 ] || packages+=(paraview xvfb xauth)

@@ -31,9 +31,14 @@ local p = grainlab.params{
     recipe = "generation",     -- "generation" or "consolidation" (biaxial.prepare: reduced friction while consolidating)
     porosity_generation = 0.2, -- recipe "consolidation": the loose generation the consolidation starts from
     damping = 0.7,             -- local damping (PFC's legacy value)
+    shear_damping = -1,        -- local damping from the start of shear on (< 0: damping throughout)
+    viscous = 0,               -- viscous normal damping of the grains' contacts, fraction of critical
+    dt_safety = 0.8,           -- time step = dt_safety x the critical step bound
+    skin = -1,                 -- neighbour-list skin [m] (< 0: 0.2 x mean radius)
     seed = 1,
     out = "",                  -- default out/biaxial-<family>
-    frames = 24,
+    frames = 24,               -- VTK frames over the shear (0: the first and the last only)
+    plot = true,               -- draw the PNG at the end
     threads = 1,               -- 1 or 2: the same results bit for bit
     ramp = 0,                  -- axial strain over which the platen speed ramps up linearly (0: abrupt start)
     tolerance = 0.02,          -- sigma_2 may leave the confining stress by this (relative) before a warning
@@ -51,8 +56,10 @@ local height = 2 * width
 local density, diameter = 2650, 1.75e-3
 
 local wall_t0 = grainlab.clock()
-local scene = grainlab.scene{local_damping = p.damping, threads = p.threads}
-local grain, mu_r, label = paper.grain_material(scene, {family = p.family, delta = p.delta, mu_r = p.mu_r, kr = p.kr})
+local scene = grainlab.scene{local_damping = p.damping, threads = p.threads, dt_safety = p.dt_safety,
+                              skin = p.skin}
+local grain, mu_r, label = paper.grain_material(scene, {family = p.family, delta = p.delta, mu_r = p.mu_r, kr = p.kr,
+                                                          damping_ratio = p.viscous})
 local stiff_wall = scene:material{kn = 5e8, ks = 2.5e8, friction = 0}
 local soft_wall = scene:material{kn = 5e7, ks = 2.5e7, friction = 0}
 local walls = scene:box{xmin = 0, ymin = 0, xmax = width, ymax = height, material = stiff_wall,
@@ -81,9 +88,10 @@ local g = measure.geometry(walls)
 print(string.format("after consolidation: porosity %.4f, coordination %.2f, contact stress (%.4g, %.4g) Pa",
                     consolidated.porosity, scene:coordination(), scene:stress(g.area)))
 
+if p.shear_damping >= 0 then scene:set{local_damping = p.shear_damping} end
 local shear_steps = math.floor(p.final_strain / (p.inertial_number / (diameter * math.sqrt(density / p.confining))) /
                                scene:dt())
-scene:vtk{dir = out, name = "biaxial", every = math.max(1, shear_steps // p.frames)}
+scene:vtk{dir = out, name = "biaxial", every = p.frames > 0 and math.max(1, shear_steps // p.frames) or 0}
 local steps0 = scene:steps()
 local rows, rate, sheared = biaxial.shear{scene = scene, walls = walls, lateral = lateral, axial = axial,
                                           confining = p.confining, inertial_number = p.inertial_number,
@@ -100,7 +108,9 @@ print(string.format("shear: %d steps, strain rate %.4g 1/s, inertial number %.3g
                     shear_steps_done, rate, p.inertial_number, sheared.inertial_number_median, os.clock() - t0,
                     grainlab.clock() - wall_t0, p.threads, p.threads == 1 and "" or "s"))
 local attributes = {family = p.family, grains = p.count, inertial_number = p.inertial_number,
-                    strain_rate = rate, confining = p.confining, local_damping = p.damping, mu_r = mu_r,
+                    strain_rate = rate, confining = p.confining, local_damping = p.damping,
+                    shear_local_damping = p.shear_damping >= 0 and p.shear_damping or p.damping,
+                    viscous_damping = p.viscous, dt_safety = p.dt_safety, skin = p.skin, kr = p.kr, mu_r = mu_r,
                     delta = p.delta, shear_steps = shear_steps_done, seed = p.seed, recipe = p.recipe,
                     porosity_target = p.porosity, consolidation_friction_factor = friction_factor or 1,
                     porosity_generation = generated.porosity, porosity_shear_start = rows[1].porosity,
@@ -114,4 +124,5 @@ for k, v in pairs(biaxial.definitions) do attributes["definition_" .. k] = v end
 grainlab.write_attributes(out .. "/history.h5", attributes)
 local plot = string.format("/usr/bin/python3 %q %q %q", grainlab.scripts_dir .. "/plot_biaxial.py",
                            out .. "/history.h5", out .. "/biaxial.png")
-if os.execute(plot) then print("plot: " .. out .. "/biaxial.png") else print("plot failed: " .. plot) end
+if not p.plot then print("plot: skipped (plot=false)")
+elseif os.execute(plot) then print("plot: " .. out .. "/biaxial.png") else print("plot failed: " .. plot) end

@@ -28,9 +28,14 @@ local p = grainlab.params{
     tolerance = 0.01,          -- sigma_v may leave its target by this (relative) before a warning
     porosity = 0.14,
     damping = 0.7,             -- local damping (PFC's legacy value)
+    shear_damping = -1,        -- local damping from the start of shear on (< 0: damping throughout)
+    viscous = 0,               -- viscous normal damping of the grains' contacts, fraction of critical
+    dt_safety = 0.8,           -- time step = dt_safety x the critical step bound
+    skin = -1,                 -- neighbour-list skin [m] (< 0: 0.2 x mean radius)
     seed = 1,
     out = "",                  -- default out/simple_shear-<family>
-    frames = 24,
+    frames = 24,               -- VTK frames over the shear (0: the first and the last only)
+    plot = true,               -- draw the PNG at the end
     threads = 1,               -- 1 or 2: the same results bit for bit
 }
 if p.family ~= "disks" and p.family ~= "clumps" then
@@ -42,8 +47,10 @@ local side = 0.12 * math.sqrt(p.count / 5148)
 local density, diameter = 2650, 1.75e-3
 
 local wall_t0 = grainlab.clock()
-local scene = grainlab.scene{local_damping = p.damping, threads = p.threads}
-local grain, mu_r, label = paper.grain_material(scene, {family = p.family, delta = p.delta, mu_r = p.mu_r, kr = p.kr})
+local scene = grainlab.scene{local_damping = p.damping, threads = p.threads, dt_safety = p.dt_safety,
+                              skin = p.skin}
+local grain, mu_r, label = paper.grain_material(scene, {family = p.family, delta = p.delta, mu_r = p.mu_r, kr = p.kr,
+                                                          damping_ratio = p.viscous})
 -- Walls with the particles' stiffness and friction (no rolling resistance on a wall).
 local wall = scene:material{kn = 5e8, ks = 2.5e8, friction = 0.5}
 -- Long walls: a corner stays covered while the walls shift by gamma H / 2 and the sides lengthen by 1/cos(phi).
@@ -65,11 +72,12 @@ print(string.format("after consolidation (%s, frictionless walls): porosity %.4f
                     sxy, theta_consolidated, consolidated.level_theta_before, consolidated.level_gamma,
                     consolidated.level_steps))
 
+if p.shear_damping >= 0 then scene:set{local_damping = p.shear_damping} end
 local run = simple_shear.start{scene = scene, walls = walls, lateral = lateral, vertical = vertical,
                                cell = consolidated.cell, sigma_v = p.sigma_v, inertial_number = p.inertial_number, diameter = diameter,
                                density = density, ramp_gamma = p.ramp}
 local shear_steps = math.floor(math.asin(p.final_gamma) / run.omega / scene:dt())
-scene:vtk{dir = out, name = "simple_shear", every = math.max(1, shear_steps // p.frames)}
+scene:vtk{dir = out, name = "simple_shear", every = p.frames > 0 and math.max(1, shear_steps // p.frames) or 0}
 local rows, sheared = simple_shear.advance(run, {final_gamma = p.final_gamma, history = out .. "/history.h5",
                                                  stress_tolerance = p.tolerance})
 scene:close()
@@ -86,7 +94,9 @@ print(string.format("shear: %d steps, w %.4g 1/s, inertial number %.3g (median a
                     p.threads == 1 and "" or "s"))
 local attributes = {family = p.family, grains = p.count, inertial_number = p.inertial_number,
                     inertial_number_median = achieved[(#achieved + 1) // 2], omega = run.omega,
-                    sigma_v = p.sigma_v, sigma_h = p.sigma_h, local_damping = p.damping, mu_r = mu_r,
+                    sigma_v = p.sigma_v, sigma_h = p.sigma_h, local_damping = p.damping,
+                    shear_local_damping = p.shear_damping >= 0 and p.shear_damping or p.damping,
+                    viscous_damping = p.viscous, dt_safety = p.dt_safety, skin = p.skin, kr = p.kr, mu_r = mu_r,
                     delta = p.delta, seed = p.seed, ramp_gamma = p.ramp, band = run.band,
                     vertical_max_speed = run.max_speed, shear_steps = sheared.steps,
                     sigma_v_max_deviation = sheared.max_deviation, sigma_v_held = sheared.held and 1 or 0,
@@ -109,4 +119,5 @@ attributes.definition_gamma = "sin(w t) = tan(phi), phi the side walls' counter-
 grainlab.write_attributes(out .. "/history.h5", attributes)
 local plot = string.format("/usr/bin/python3 %q %q %q", grainlab.scripts_dir .. "/plot_simple_shear.py",
                            out .. "/simple_shear.png", out .. "/history.h5")
-if os.execute(plot) then print("plot: " .. out .. "/simple_shear.png") else print("plot failed: " .. plot) end
+if not p.plot then print("plot: skipped (plot=false)")
+elseif os.execute(plot) then print("plot: " .. out .. "/simple_shear.png") else print("plot failed: " .. plot) end

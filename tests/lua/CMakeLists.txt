@@ -100,3 +100,8 @@ add_test(NAME lua_interrupt_lua COMMAND grainlab ${lua_dir}/interrupt_lua.lua ex
          dir=${CMAKE_CURRENT_BINARY_DIR}/interrupt-lua)
 add_test(NAME lua_checkpoint_faults COMMAND grainlab ${lua_dir}/checkpoint_faults.lua dir=${CMAKE_CURRENT_BINARY_DIR}
          WORKING_DIRECTORY ${lua_dir})
+# The study driver and its collector end to end, reduced (2 experiments x 2
+# seeds, 200 grains), through GNU parallel; a rerun skips what is done.
+add_test(NAME lua_study_small COMMAND grainlab ${lua_dir}/study_small.lua exe=${exe}
+         examples=${PROJECT_SOURCE_DIR}/examples out=${CMAKE_CURRENT_BINARY_DIR}/study-small
+         WORKING_DIRECTORY ${lua_dir})

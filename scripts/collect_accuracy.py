@@ -1,0 +1,196 @@
+#!/usr/bin/python3
+"""What accuracy costs in time (examples/accuracy_study.lua): each knob's
+change of the results against its most accurate setting, with wall times.
+
+    /usr/bin/python3 scripts/collect_accuracy.py OUT
+
+Reads OUT/experiments.tsv and every done run's history.h5; writes
+OUT/accuracy.md (per knob: wall time, seed means, relative change against the
+reference, the seed spread; the I -> 0 extrapolation; recommended settings for
+1%, 3% and 10%), OUT/accuracy.h5 (the same numbers) and
+OUT/figures/error_vs_wall_<test>.png (|change| against wall time, one panel per knob)."""
+import math
+import os
+import sys
+
+import h5py
+import matplotlib
+import numpy as np
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import study_runs  # noqa: E402
+
+METRICS = {"biaxial": ["q_max", "q_res", "E", "nu", "eps_v_max"],
+           "simple_shear": ["stress_ratio_max", "eps_v_max", "dilatancy", "theta_sigma_25"]}
+# The metrics the recommendations are judged on (eps_v,max and dilatancy are
+# small numbers whose relative change is large: they are shown, not judged).
+JUDGED = {"biaxial": ["q_max", "q_res", "E", "nu"], "simple_shear": ["stress_ratio_max", "theta_sigma_25"]}
+KNOBS = ["rate", "dt_safety", "damping", "skin", "kr", "size"]
+FAMILY = {"clumps": "CP", "disks": "RL"}
+
+
+def reference_of(knob, values):
+    """The most accurate setting of a knob among the values run."""
+    if knob == "rate" or knob == "dt_safety":
+        return min(values, key=float)
+    if knob == "size":
+        return max(values, key=float)
+    study_default = {"damping": "0.7", "skin": "0.2", "kr": "500"}[knob]
+    return study_default if study_default in values else values[0]
+
+
+def metric(row, key):
+    v = row["attrs"].get(key)
+    return float(v) if v is not None and not isinstance(v, str) else math.nan
+
+
+def summarise(rows, example, family, knob):
+    """{value: {metric: (mean, spread, n), "wall": (mean, spread, n)}} in the order listed."""
+    sel = [r for r in rows if r["example"] == example and r["family"] == family and r["knob"] == knob]
+    values = list(dict.fromkeys(r["value"] for r in sel))
+    out = {}
+    for v in values:
+        runs = [r for r in sel if r["value"] == v and r["done"]]
+        if not runs:
+            continue
+        s = {m: study_runs.mean_spread([metric(r, m) for r in runs]) for m in METRICS[example]}
+        s["wall"] = study_runs.mean_spread([r["wall"] for r in runs])
+        out[v] = s
+    return out
+
+
+def extrapolate(summary, m):
+    """q(I) linear in I through the seed means of the three smallest rates: the value at I -> 0."""
+    pts = sorted((float(v), s[m][0]) for v, s in summary.items() if s[m][2] > 0 and np.isfinite(s[m][0]))[:3]
+    if len(pts) < 2:
+        return math.nan
+    x, y = np.array(pts).T
+    slope, intercept = np.polyfit(x, y, 1)
+    return float(intercept)
+
+
+def change(s, ref, m):
+    r = ref[m][0]
+    if m == "theta_sigma_25":       # an angle: its change in degrees, over 45 (the critical-state inclination)
+        return (s[m][0] - r) / 45.0
+    return (s[m][0] - r) / abs(r) if r else math.nan
+
+
+def main(argv):
+    if len(argv) != 2:
+        print(__doc__)
+        return 2
+    out = argv[1]
+    rows = [r for r in study_runs.read_experiments(out) if r["group"] == "accuracy"]
+    done = sum(r["done"] for r in rows)
+    os.makedirs(os.path.join(out, "figures"), exist_ok=True)
+    md = [f"# Accuracy against cost{' (PARTIAL)' if done < len(rows) else ''}", "",
+          f"{done} of {len(rows)} runs done. Changes are relative to the knob's most accurate setting run "
+          "(marked ref): (seed mean - reference seed mean) / |reference|; theta_sigma_25 in degrees / 45. "
+          "Spread: sample standard deviation over the seeds, relative to the mean. Wall time: one run, whole "
+          "script (generation, consolidation, shear), single thread, seed mean.", ""]
+    recommend = {}
+    with h5py.File(os.path.join(out, "accuracy.h5"), "w") as h5:
+        for example in ("biaxial", "simple_shear"):
+            ex_rows = [r for r in rows if r["example"] == example]
+            if not ex_rows:
+                continue
+            knobs = [k for k in KNOBS if any(r["knob"] == k for r in ex_rows)]
+            fig, axes = plt.subplots(1, len(knobs), figsize=(3.6 * len(knobs), 3.8), squeeze=False, sharey=True)
+            md += [f"## {example.replace('_', ' ')}", ""]
+            for ax, knob in zip(axes[0], knobs):
+                for fi, family in enumerate(("clumps", "disks")):
+                    s = summarise(rows, example, family, knob)
+                    if not s:
+                        continue
+                    ref_v = reference_of(knob, list(s))
+                    ref = s[ref_v]
+                    g = h5.require_group(f"{example}/{family}/{knob}")
+                    g.attrs["reference"] = ref_v
+                    md += [f"### {knob}: {FAMILY[family]} ({family}), reference {ref_v}", ""]
+                    head = "| value | seeds | wall [s] | " + " | ".join(
+                        f"{m} | Δ{m}" for m in METRICS[example]) + " |"
+                    md += [head, "|---" * (3 + 2 * len(METRICS[example])) + "|"]
+                    for v, sv in s.items():
+                        cells = [v + (" (ref)" if v == ref_v else ""), str(sv["wall"][2]), f"{sv['wall'][0]:.0f}"]
+                        for m in METRICS[example]:
+                            mean, spread, n = sv[m]
+                            cells += [f"{mean:.4g} ± {abs(spread / mean) * 100 if mean else math.nan:.1f}%",
+                                      f"{change(sv, ref, m) * 100:+.1f}%"]
+                        md.append("| " + " | ".join(cells) + " |")
+                        gv = g.require_group(v)
+                        gv["wall"] = np.array(sv["wall"])
+                        for m in METRICS[example]:
+                            gv[m] = np.array(sv[m])
+                            gv[m].attrs["change"] = change(sv, ref, m)
+                    if knob == "rate":
+                        md += ["", "Extrapolated to I -> 0 (linear in I through the three smallest rates' seed "
+                               "means), and the reference's change from it:", ""]
+                        for m in METRICS[example]:
+                            x0 = extrapolate(s, m)
+                            g.attrs[f"extrapolated_{m}"] = x0
+                            d = (ref[m][0] - x0) / abs(x0) if x0 else math.nan
+                            md.append(f"- {m}: I -> 0: {x0:.4g} (I = {ref_v}: {d * 100:+.1f}%)")
+                        # The recommendation: the largest rate whose judged changes from I -> 0 are within tol.
+                        for tol in (0.01, 0.03, 0.10):
+                            ok = []
+                            for v, sv in s.items():
+                                errs = []
+                                for m in JUDGED[example]:
+                                    x0 = extrapolate(s, m)
+                                    errs.append(abs((sv[m][0] - x0) / (45.0 if m == "theta_sigma_25" else abs(x0))))
+                                if max(errs) <= tol:
+                                    ok.append((float(v), sv["wall"][0], max(errs)))
+                            best = max(ok) if ok else None
+                            recommend.setdefault((example, family), {})[tol] = best
+                    md.append("")
+                    for m in METRICS[example]:
+                        xs = [sv["wall"][0] for sv in s.values()]
+                        ys = [abs(change(sv, ref, m)) * 100 for sv in s.values()]
+                        ax.plot(xs, ys, "o-" if family == "clumps" else "s--",
+                                color=f"C{METRICS[example].index(m)}", ms=4, lw=1,
+                                label=f"{m} {FAMILY[family]}")
+                        for v, x, y in zip(s, xs, ys):
+                            if m == METRICS[example][0]:
+                                ax.annotate(v, (x, y), fontsize=6, alpha=0.7)
+                    floor = abs(ref[METRICS[example][0]][1] / ref[METRICS[example][0]][0]) * 100
+                    if ref[METRICS[example][0]][2] > 1:
+                        ax.axhline(floor, color="k", ls=":" if family == "clumps" else "-.", lw=0.8,
+                                   label=f"{METRICS[example][0]} seed spread {FAMILY[family]}")
+                ax.set_title(knob, fontsize=9)
+                ax.set_xlabel("wall time per run [s]")
+                ax.set_yscale("symlog", linthresh=0.1)
+                ax.grid(alpha=0.3)
+            axes[0][0].set_ylabel("|change| against the reference [%]")
+            axes[0][-1].legend(fontsize=5, loc="upper right")
+            fig.suptitle(f"{example.replace('_', ' ')}: accuracy against wall time (o-: CP, s--: RL)", fontsize=10)
+            fig.tight_layout()
+            name = f"error_vs_wall_{example}.png"
+            fig.savefig(os.path.join(out, "figures", name), dpi=110)
+            plt.close(fig)
+            md += [f"![{example}](figures/{name})", ""]
+    if recommend:
+        md += ["## Recommended inertial number for a target error", "",
+               "The largest inertial number run whose judged results (biaxial: q_max, q_res, E, nu; simple shear: "
+               "peak tau/sigma_v, theta_sigma at 25%) are all within the target of the I -> 0 extrapolation, "
+               "with the wall time of one run there. The other knobs at the study's settings (dt_safety 0.8, "
+               "local damping 0.7, skin 0.2 r, k_r 500 N m per body, full size).", "",
+               "| test | family | 1% | 3% | 10% |", "|---|---|---|---|---|"]
+        for (example, family), by_tol in recommend.items():
+            cells = []
+            for tol in (0.01, 0.03, 0.10):
+                b = by_tol.get(tol)
+                cells.append(f"I = {b[0]:g} ({b[1]:.0f} s, {b[2] * 100:.1f}%)" if b else "none run")
+            md.append(f"| {example} | {FAMILY[family]} | " + " | ".join(cells) + " |")
+        md.append("")
+    with open(os.path.join(out, "accuracy.md"), "w") as f:
+        f.write("\n".join(md) + "\n")
+    print(f"collect_accuracy: {done}/{len(rows)} runs done: {os.path.join(out, 'accuracy.md')}, accuracy.h5, figures/")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
