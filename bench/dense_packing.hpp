@@ -33,7 +33,7 @@ Packing make_dense_packing(const PackingSpec& spec);
 
 // At least `count` disks made of copies of `tile` side by side in a box of
 // aspect 1:2 (tiles and box without inner walls): a dense packing of a
-// million disks in seconds, where radius expansion would take an hour.
+// million disks without running radius expansion at that size.
 Packing make_tiled_packing(const Packing& tile, std::size_t count);
 
 // Move the top wall down at `speed` [m/s]. The same speed at every size (not

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/contact_normal.hpp"
 #include "core/effects.hpp"
 
 namespace grainlab {
@@ -13,8 +14,9 @@ namespace {
 constexpr unsigned kDeferSecond = 1u << kContactEffectBits;
 
 // Pairs ahead whose second body the disk-disk kernel fetches into the cache:
-// 32 hides a miss to memory at 1M disks (30.6 ns per disk-step against 33.5
-// with 16), and costs nothing at 5792.
+// far enough ahead to hide a miss to memory at a million disks, where 16 was
+// measurably too short; small scenes, whose rows sit in the cache, lose
+// nothing (bench/bench_step.cpp, frictional/1000000).
 constexpr std::size_t kPrefetchAhead = 32;
 
 // Normal force with the dashpot: c = 2 z sqrt(m_eff kn), on the approach speed
@@ -76,7 +78,7 @@ struct DiskContact {
             const DiskKin& B = kin[j];
             const double dx = B.x - A.x, dy = B.y - A.y, reach = A.r + B.r;
             const double d2 = dx * dx + dy * dy;
-            if (d2 >= reach * reach) {
+            if (!touching(d2, reach)) {
                 if constexpr (has(E, kFriction)) shear[k] = 0.0;
                 if constexpr (has(E, kRolling)) rolling[k] = 0.0;
                 if constexpr (has(E, kViscous) && has(E, kTrackEnergy)) {
@@ -90,8 +92,8 @@ struct DiskContact {
                 }
                 continue;
             }
-            const double d = std::sqrt(d2), inv_d = 1.0 / d;
-            const double nx = dx * inv_d, ny = dy * inv_d, overlap = reach - d;
+            const ContactNormal nrm = disk_disk_normal(dx, dy, d2, reach);
+            const double nx = nrm.nx, ny = nrm.ny, overlap = reach - nrm.d;
             const PairCoefficients& c = a.coeff[A.mat * a.materials + B.mat];
             const double fe = c.kn * overlap;
             const double rvx = A.vx - B.vx, rvy = A.vy - B.vy;
@@ -154,11 +156,11 @@ struct WallContact {
             WallLoad& on_wall = a.wall_loads[pairs[k].wall];
             const Vec2 centre{D.x, D.y};
             const Vec2 q = closest_on_segment(W.a, W.b, centre);
-            Vec2 delta = q - centre;
+            const Vec2 delta = q - centre;
             const double d2 = dot(delta, delta);
             // At a joint of walls an end-point contact is the joined wall's alone
             // (duplicate_at_joint: it was counted twice, doubling the stiffness).
-            if (d2 >= D.r * D.r || duplicate_at_joint(*a.walls, pairs[k].wall, q, centre, D.r)) {
+            if (!touching(d2, D.r) || duplicate_at_joint(*a.walls, pairs[k].wall, q, centre, D.r)) {
                 if constexpr (has(E, kFriction)) shear[k] = 0.0;
                 if constexpr (has(E, kRolling)) rolling[k] = 0.0;
                 if constexpr (has(E, kViscous) && has(E, kTrackEnergy)) {
@@ -172,17 +174,9 @@ struct WallContact {
                 }
                 continue;
             }
-            double d = std::sqrt(d2);
-            Vec2 nrm;
-            if (d > 1e-12 * D.r) {
-                nrm = (1.0 / d) * delta;
-            } else {
-                // Centre on the wall line: push along the wall's normal, towards its left side.
-                const Vec2 along = W.b - W.a;
-                nrm = (-1.0 / norm(along)) * perp(along);
-                d = 0.0;
-            }
-            const double overlap = D.r - d, arm = D.r - 0.5 * overlap;
+            const ContactNormal normal = disk_wall_normal(W, delta, d2, D.r);
+            const Vec2 nrm{normal.nx, normal.ny};
+            const double overlap = D.r - normal.d, arm = D.r - 0.5 * overlap;
             const Vec2 cp = centre + arm * nrm;
             const Vec2 vw = W.moved_velocity_at(cp);
             const double rvx = D.vx - vw.x, rvy = D.vy - vw.y;

@@ -40,7 +40,7 @@ inline std::uint64_t key(const DiskPair& p) { return (std::uint64_t(p.i) << 32) 
 inline std::uint64_t key(const WallPair& p) { return (std::uint64_t(p.wall) << 32) | p.disk; }
 
 // The stored order of the pairs, for the fixed two-part decomposition of the
-// contact stage (core/parts.hpp): rows [0, split) are part 0, the rest part 1.
+// contact stage (core/thread_team.hpp, kParts): rows [0, split) are part 0, the rest part 1.
 // Disk pairs come as [cross | part 0 | part 1] (cross: i in part 0, j in
 // part 1), each group by (i, j); wall pairs as [part 0 | part 1], each by
 // (wall, disk). A rank is that order as one integer (rows < 2^31).

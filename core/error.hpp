@@ -2,6 +2,7 @@
 // value. The Lua layer turns them into Lua errors; the core never prints.
 #pragma once
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -32,6 +33,12 @@ std::string message(const Parts&... parts) {
 template <typename T>
 void require(bool ok, const char* where, const char* field, const char* must, const T& value) {
     if (!ok) throw InputError(message(where, ": ", field, " must be ", must, ", got ", value));
+}
+
+// One component of a vector or a range: each is checked on its own, so that
+// the error names the component that is wrong, with its own value.
+inline void require_finite(double value, const char* where, const char* field) {
+    require(std::isfinite(value), where, field, "finite", value);
 }
 
 }  // namespace grainlab

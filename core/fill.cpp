@@ -63,9 +63,12 @@ std::vector<std::uint32_t> fill_disks(Scene& scene, const FillDef& def) {
     // The occupancy grid numbers its cells (one diameter or more) with int64,
     // +-1 around a candidate: an infinite region, or one of ~1e300 diameters,
     // would overflow that (and give no usable positions anyway).
-    require(std::isfinite(def.xmin) && std::isfinite(def.ymin) && (def.xmax - def.xmin) / def.rmax < 1e15 &&
-                (def.ymax - def.ymin) / def.rmax < 1e15,
-            where, "region", "finite and less than 1e15 radii across", std::max(def.xmax - def.xmin, def.ymax - def.ymin));
+    require_finite(def.xmin, where, "region xmin");
+    require_finite(def.ymin, where, "region ymin");
+    require((def.xmax - def.xmin) / def.rmax < 1e15, where, "region width", "finite and less than 1e15 radii",
+            def.xmax - def.xmin);
+    require((def.ymax - def.ymin) / def.rmax < 1e15, where, "region height", "finite and less than 1e15 radii",
+            def.ymax - def.ymin);
     require(def.material < scene.materials().size(), where, "material", "an existing material", def.material);
 
     double rbig = def.rmax;
@@ -104,17 +107,25 @@ std::vector<std::uint32_t> fill_disks(Scene& scene, const FillDef& def) {
 
     Random rng(def.seed);
     const std::size_t attempts = def.max_attempts ? def.max_attempts : 100000;
-    std::vector<std::uint32_t> ids;
+    // All or nothing: the places are chosen first and the bodies added only
+    // once every one has its place, so a fill that fails (or is interrupted)
+    // leaves the scene as it was.
+    struct Place {
+        Vec2 centre;
+        double angle, size;
+    };
+    std::vector<Place> places;
     // The count is the caller's: an absurd one must end in "placed only N of
     // count" below, not in the allocator (std::bad_alloc, an ASan abort).
-    ids.reserve(std::min<std::size_t>(def.count, 1u << 16));
+    places.reserve(std::min<std::size_t>(def.count, 1u << 16));
     std::vector<std::pair<Vec2, double>> placed_members;
     for (std::size_t n = 0; n < def.count; ++n) {
         const double size = rng.uniform(def.rmin, def.rmax);
         const double scale = size / unit, r = reach * scale;
         bool placed = false;
         if (const int sig = stop_requested(scene.stop_flag()))
-            throw Stopped(message(where, ": interrupted by signal ", sig, " after placing ", n, " of ", def.count));
+            throw Stopped(message(where, ": interrupted by signal ", sig, " after placing ", n, " of ", def.count,
+                                  " (none added)"));
         for (std::size_t a = 0; a < attempts && !placed; ++a) {
             const Vec2 c{rng.uniform(def.xmin + r, def.xmax - r), rng.uniform(def.ymin + r, def.ymax - r)};
             const double angle = def.clump_template ? rng.uniform(0.0, 2.0 * M_PI) : 0.0;
@@ -128,29 +139,34 @@ std::vector<std::uint32_t> fill_disks(Scene& scene, const FillDef& def) {
             }
             if (!free) continue;
             for (const auto& [p, mr] : placed_members) grid.insert(p, mr);
-            if (def.clump_template) {
-                ClumpDef d;
-                d.tmpl = *def.clump_template;
-                d.x = c.x;
-                d.y = c.y;
-                d.angle = angle;
-                d.radius = size;
-                d.material = def.material;
-                ids.push_back(scene.add_clump(d));
-            } else {
-                DiskDef d;
-                d.x = c.x;
-                d.y = c.y;
-                d.radius = size;
-                d.material = def.material;
-                ids.push_back(scene.add_disk(d));
-            }
+            places.push_back({c, angle, size});
             placed = true;
         }
         if (!placed)
             throw InputError(message(where, ": placed only ", n, " of ", def.count,
                                      def.clump_template ? " clumps" : " disks", " after ", attempts,
-                                     " attempts for the next one; enlarge the region or lower count"));
+                                     " attempts for the next one (none added); enlarge the region or lower count"));
+    }
+    std::vector<std::uint32_t> ids;
+    ids.reserve(places.size());
+    for (const Place& p : places) {
+        if (def.clump_template) {
+            ClumpDef d;
+            d.tmpl = *def.clump_template;
+            d.x = p.centre.x;
+            d.y = p.centre.y;
+            d.angle = p.angle;
+            d.radius = p.size;
+            d.material = def.material;
+            ids.push_back(scene.add_clump(d));
+        } else {
+            DiskDef d;
+            d.x = p.centre.x;
+            d.y = p.centre.y;
+            d.radius = p.size;
+            d.material = def.material;
+            ids.push_back(scene.add_disk(d));
+        }
     }
     return ids;
 }

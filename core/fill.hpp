@@ -22,7 +22,8 @@ struct FillDef {
 };
 
 // Adds the disks to `scene` (ids returned in creation order). Existing disks
-// are avoided too. Throws InputError if the region cannot take them.
+// are avoided too. Throws InputError if the region cannot take them, and
+// Stopped on the scene's stop flag; either way nothing is added.
 std::vector<std::uint32_t> fill_disks(Scene& scene, const FillDef& def);
 
 }  // namespace grainlab

@@ -9,7 +9,8 @@
 namespace grainlab {
 
 void validate(const SceneSettings& s, const char* where) {
-    require(std::isfinite(s.gravity.x) && std::isfinite(s.gravity.y), where, "gravity", "finite", s.gravity.y);
+    require_finite(s.gravity.x, where, "gravity x");
+    require_finite(s.gravity.y, where, "gravity y");
     require(s.local_damping >= 0 && s.local_damping < 1, where, "local_damping", "in [0, 1)", s.local_damping);
     require(std::isfinite(s.dt) && s.dt >= 0, where, "dt", ">= 0 (0 = automatic)", s.dt);
     require(s.dt_safety > 0 && s.dt_safety <= 1, where, "dt_safety", "in (0, 1]", s.dt_safety);
@@ -17,14 +18,16 @@ void validate(const SceneSettings& s, const char* where) {
     require(s.threads == 1 || s.threads == 2, where, "threads", "1 or 2", s.threads);
     if (s.domain) {
         const auto& d = *s.domain;
-        require(d[2] > d[0] && d[3] > d[1], where, "domain", "{xmin, ymin, xmax, ymax} with max > min", d[2] - d[0]);
+        require(d[2] > d[0], where, "domain xmax", message("> xmin = ", d[0]).c_str(), d[2]);
+        require(d[3] > d[1], where, "domain ymax", message("> ymin = ", d[1]).c_str(), d[3]);
     }
 }
 
 Scene::Scene(SceneSettings settings) : settings_(settings) { validate(settings_, "scene"); }
 
 void Scene::set_gravity(Vec2 g) {
-    require(std::isfinite(g.x) && std::isfinite(g.y), "Scene::set_gravity", "gravity", "finite", g.y);
+    require_finite(g.x, "scene:set", "gravity x");
+    require_finite(g.y, "scene:set", "gravity y");
     if (settings_.track_energy && energy_started_) {
         // The ledger takes the potential -m g.x at the start of each step and
         // the kinetic energy as 1/2 m v(n-1/2).v(n+1/2), so gravity's work over
@@ -57,9 +60,11 @@ std::uint32_t Scene::add_material(const Material& m) { return static_cast<std::u
 std::uint32_t Scene::add_disk(const DiskDef& def) {
     const char* where = "disk";
     require(std::isfinite(def.radius) && def.radius > 0, where, "radius", "> 0", def.radius);
-    require(std::isfinite(def.x) && std::isfinite(def.y), where, "x, y", "finite", def.x);
-    require(std::isfinite(def.vx) && std::isfinite(def.vy) && std::isfinite(def.omega), where, "velocity",
-            "finite", def.vx);
+    require_finite(def.x, where, "x");
+    require_finite(def.y, where, "y");
+    require_finite(def.vx, where, "vx");
+    require_finite(def.vy, where, "vy");
+    require_finite(def.omega, where, "omega");
     require(def.material < materials_.size(), where, "material", "an existing material", def.material);
     require(def.fixity <= (kFixX | kFixY | kFixRotation), where, "fixity", "a combination of x, y, rotation",
             def.fixity);
@@ -77,8 +82,10 @@ std::uint32_t Scene::add_disk(const DiskDef& def) {
 
 std::uint32_t Scene::add_wall(const WallDef& def) {
     const char* where = "wall";
-    require(std::isfinite(def.a.x) && std::isfinite(def.a.y) && std::isfinite(def.b.x) && std::isfinite(def.b.y),
-            where, "end points", "finite", def.a.x);
+    require_finite(def.a.x, where, "from x");
+    require_finite(def.a.y, where, "from y");
+    require_finite(def.b.x, where, "to x");
+    require_finite(def.b.y, where, "to y");
     require(norm(def.b - def.a) > 0, where, "length", "> 0", norm(def.b - def.a));
     require(def.material < materials_.size(), where, "material", "an existing material", def.material);
     Wall w;
@@ -188,10 +195,12 @@ std::uint32_t Scene::add_clump(const ClumpDef& def) {
     const char* where = "clump";
     require(def.tmpl < templates_.size(), where, "template", "an existing clump template", def.tmpl);
     require(std::isfinite(def.radius) && def.radius > 0, where, "radius", "> 0", def.radius);
-    require(std::isfinite(def.x) && std::isfinite(def.y) && std::isfinite(def.angle), where, "x, y, angle",
-            "finite", def.x);
-    require(std::isfinite(def.vx) && std::isfinite(def.vy) && std::isfinite(def.omega), where, "velocity",
-            "finite", def.vx);
+    require_finite(def.x, where, "x");
+    require_finite(def.y, where, "y");
+    require_finite(def.angle, where, "angle");
+    require_finite(def.vx, where, "vx");
+    require_finite(def.vy, where, "vy");
+    require_finite(def.omega, where, "omega");
     require(def.material < materials_.size(), where, "material", "an existing material", def.material);
     require(def.fixity <= (kFixX | kFixY | kFixRotation), where, "fixity", "a combination of x, y, rotation",
             def.fixity);
@@ -282,8 +291,9 @@ std::size_t Scene::clump_index(std::uint32_t id) const {
 }
 
 void Scene::set_clump_velocity(std::uint32_t id, Vec2 v, double omega) {
-    require(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(omega), "clump:set_velocity", "velocity",
-            "finite", v.x);
+    require_finite(v.x, "clump:set_velocity", "vx");
+    require_finite(v.y, "clump:set_velocity", "vy");
+    require_finite(omega, "clump:set_velocity", "omega");
     const std::size_t c = clump_index(id);
     clumps_.vel[c] = v;
     clumps_.w[c] = omega;
@@ -315,8 +325,9 @@ void Scene::set_velocity(std::uint32_t id, Vec2 v) {
 void Scene::set_omega(std::uint32_t id, double w) { disks_.kin[disk_row(id)].w = w; }
 
 void Scene::set_applied_load(std::uint32_t id, Vec2 force, double torque) {
-    require(std::isfinite(force.x) && std::isfinite(force.y) && std::isfinite(torque), "disk:apply", "load",
-            "finite", torque);
+    require_finite(force.x, "disk:apply", "fx");
+    require_finite(force.y, "disk:apply", "fy");
+    require_finite(torque, "disk:apply", "torque");
     if (disks_.applied.empty()) disks_.applied.assign(disks_.size(), Load{});
     if (clumps_.applied.empty()) clumps_.applied.assign(clumps_.size(), Load{});
     if (has_clump(id))
@@ -401,14 +412,14 @@ ContactCounts Scene::contact_counts() const {
     for (const DiskPair& p : disk_pairs_.pairs) {
         const DiskKin& a = disks_.kin[p.i];
         const DiskKin& b = disks_.kin[p.j];
-        const double dx = b.x - a.x, dy = b.y - a.y, r = a.r + b.r;
-        n.disk_disk += dx * dx + dy * dy < r * r;
+        const double dx = b.x - a.x, dy = b.y - a.y;
+        n.disk_disk += touching(dx * dx + dy * dy, a.r + b.r);
     }
     for (const WallPair& p : wall_pairs_.pairs) {
         const DiskKin& d = disks_.kin[p.disk];
         const Vec2 q = closest_on_segment(walls_[p.wall].a, walls_[p.wall].b, {d.x, d.y});
         // As the contact kernel: at a joint of walls, an end-point contact is counted once.
-        n.disk_wall += dot(q - Vec2{d.x, d.y}, q - Vec2{d.x, d.y}) < d.r * d.r &&
+        n.disk_wall += touching(dot(q - Vec2{d.x, d.y}, q - Vec2{d.x, d.y}), d.r) &&
                        !duplicate_at_joint(walls_, p.wall, q, {d.x, d.y}, d.r);
     }
     return n;

@@ -15,6 +15,7 @@
 #include "core/clump_template.hpp"
 #include "core/clumps.hpp"
 #include "core/contact_kernels.hpp"
+#include "core/contact_normal.hpp"
 #include "core/contacts.hpp"
 #include "core/disks.hpp"
 #include "core/energy.hpp"
@@ -265,9 +266,11 @@ void Scene::for_each_contact(Visit&& visit) const {
         const DiskKin& a = disks_.kin[p.i];
         const DiskKin& b = disks_.kin[p.j];
         const Vec2 ca{a.x, a.y}, cb{b.x, b.y};
-        const double d = norm(cb - ca), overlap = a.r + b.r - d;
-        if (overlap <= 0) continue;
-        const Vec2 n = (1.0 / d) * (cb - ca);
+        const double dx = b.x - a.x, dy = b.y - a.y, d2 = dx * dx + dy * dy, reach = a.r + b.r;
+        if (!touching(d2, reach)) continue;
+        const ContactNormal cn = disk_disk_normal(dx, dy, d2, reach);
+        const Vec2 n{cn.nx, cn.ny};
+        const double overlap = reach - cn.d;
         const auto& pm = materials_.pair(a.mat, b.mat);
         const double fn = pm.kn * overlap, fs = disk_pairs_.shear.empty() ? 0.0 : disk_pairs_.shear[k];
         visit(ContactInfo{disks_.id[p.i], disks_.id[p.j], ca + (a.r - 0.5 * overlap) * n, n, ca, cb, fn, fs, pm.kn,
@@ -280,11 +283,13 @@ void Scene::for_each_contact(Visit&& visit) const {
         const Wall& w = walls_[p.wall];
         const Vec2 ca{a.x, a.y};
         const Vec2 q = closest_on_segment(w.a, w.b, ca);
-        const double d = norm(q - ca), overlap = a.r - d;
-        if (overlap <= 0 || d <= 0) continue;
+        const Vec2 delta = q - ca;
+        const double d2 = dot(delta, delta);
         // As the contact kernel: at a joint of walls, an end-point contact is counted once.
-        if (duplicate_at_joint(walls_, p.wall, q, ca, a.r)) continue;
-        const Vec2 n = (1.0 / d) * (q - ca);
+        if (!touching(d2, a.r) || duplicate_at_joint(walls_, p.wall, q, ca, a.r)) continue;
+        const ContactNormal cn = disk_wall_normal(w, delta, d2, a.r);
+        const Vec2 n{cn.nx, cn.ny};
+        const double overlap = a.r - cn.d;
         const auto& pm = materials_.pair(a.mat, w.mat);
         const double fn = pm.kn * overlap, fs = wall_pairs_.shear.empty() ? 0.0 : wall_pairs_.shear[k];
         visit(ContactInfo{disks_.id[p.disk], -1 - std::int64_t(w.id), ca + (a.r - 0.5 * overlap) * n, n, ca, q, fn,

@@ -7,7 +7,6 @@ namespace grainlab {
 
 struct Tensor2 {
     double xx = 0, xy = 0, yx = 0, yy = 0;
-    double mean() const { return 0.5 * (xx + yy); }
 };
 
 // Principal values of the symmetric part, and the inclination of the MAJOR

@@ -3,9 +3,9 @@
 // part 0 then part 1, two threads run them at once. Every sum is formed in the
 // same order either way, so results are bit-identical for 1 and 2 threads.
 //
-// Between stages the worker spins (a stage lasts microseconds; a sleeping
-// thread needs tens to wake), and sleeps once it has waited 200 us (between
-// calls of Scene::step, during a long pair-list rebuild).
+// Between stages the worker spins (a stage is shorter than a sleeping
+// thread's wake-up), and sleeps once it has waited 200 us (between calls of
+// Scene::step, during a long pair-list rebuild).
 #pragma once
 
 #include <atomic>

@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include "core/contact_normal.hpp"
+
 namespace grainlab {
 
 namespace {
@@ -98,10 +100,10 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
     for (const DiskPair& p : disk_pairs.pairs) {
         const DiskKin& A = disks.kin[p.i];
         const DiskKin& B = disks.kin[p.j];
-        Vec2 nrm{B.x - A.x, B.y - A.y};
-        const double d = norm(nrm);
-        nrm = d > 0 ? (1.0 / d) * nrm : Vec2{1.0, 0.0};
-        const Vec2 point = Vec2{A.x, A.y} + (A.r - 0.5 * (A.r + B.r - d)) * nrm;
+        const double dx = B.x - A.x, dy = B.y - A.y;
+        const ContactNormal cn = disk_disk_normal(dx, dy, dx * dx + dy * dy, A.r + B.r);
+        const Vec2 nrm{cn.nx, cn.ny};
+        const Vec2 point = Vec2{A.x, A.y} + (A.r - 0.5 * (A.r + B.r - cn.d)) * nrm;
         const Body a = body_of(disks, clumps, p.i), b = body_of(disks, clumps, p.j);
         add_contact(materials.pair(A.mat, B.mat), nrm, point, a, &b, A.r * B.r / (A.r + B.r),
                     A.m * B.m / (A.m + B.m));
@@ -110,9 +112,9 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
         const DiskKin& D = disks.kin[p.disk];
         const Wall& w = walls[p.wall];
         const Vec2 q = closest_on_segment(w.a, w.b, {D.x, D.y});
-        Vec2 nrm = q - Vec2{D.x, D.y};
-        const double d = norm(nrm);
-        nrm = d > 0 ? (1.0 / d) * nrm : Vec2{1.0, 0.0};
+        const Vec2 delta = q - Vec2{D.x, D.y};
+        const ContactNormal cn = disk_wall_normal(w, delta, dot(delta, delta), D.r);
+        const Vec2 nrm{cn.nx, cn.ny};
         add_contact(materials.pair(D.mat, w.mat), nrm, q, body_of(disks, clumps, p.disk), nullptr, D.r, D.m);
     }
     StepBound out;

@@ -316,7 +316,7 @@ void write_polydata(vtkPolyData* data, const fs::path& path, VtkCompression comp
     writer->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, silence);
     writer->SetInputData(data);
     // Into memory, then one write: writing the file itself, the writer made
-    // thousands of small writes and seeks (a third of a frame's cost here).
+    // thousands of small writes and seeks.
     writer->WriteToOutputStringOn();
     writer->SetDataModeToAppended();
     writer->EncodeAppendedDataOff();  // raw bytes: no base64 inflation
@@ -346,7 +346,7 @@ VtkSeries::VtkSeries(const std::filesystem::path& directory, std::string base_na
     : directory_(directory), base_(std::move(base_name)), compression_(compression) {
     // The writer computes each array's range with VTK's thread pool: for
     // arrays of this size the pool's start-up and spinning cost more than the
-    // work (a fifth of a frame), and it competes with the stepping threads.
+    // work, and it competes with the stepping threads.
     static const bool sequential = vtkSMPTools::SetBackend("Sequential");
     (void)sequential;
     if (base_.empty() || base_.find('/') != std::string::npos)

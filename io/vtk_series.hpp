@@ -27,9 +27,9 @@ namespace grainlab::io {
 // walls, contacts and clumps).
 // Every file is written to "<name>.tmp" and renamed over <name>, so a run
 // killed mid-write never leaves a truncated file behind.
-// How the arrays are stored: LZ4 by default (ParaView reads it; a fifth of
-// zlib's cost per frame at about 1.3 times its size), zlib for the smallest
-// files, none for the fastest.
+// How the arrays are stored: LZ4 by default (ParaView reads it; much cheaper
+// than zlib for somewhat larger files: bench/output_overhead.sh), zlib for
+// the smallest files, none for the fastest.
 enum class VtkCompression { none, lz4, zlib };
 
 class VtkSeries {
@@ -56,7 +56,6 @@ public:
                const ClumpFrame* clumps = nullptr, const std::string& phase = "");
 
     std::size_t frames() const { return times_.size(); }
-    const std::filesystem::path& directory() const { return directory_; }
     std::filesystem::path collection_path() const;
 
 private:

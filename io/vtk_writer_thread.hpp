@@ -1,7 +1,7 @@
 // A VtkSeries written from a background thread: the caller hands over a
 // frame's snapshots (moved, no copy) and goes on stepping while the frame is
-// converted, compressed and written (about 7 ms for 5792 disks, a few
-// hundred steps' worth). One frame is in flight at a time: handing over the
+// converted, compressed and written (a frame costs hundreds of steps' worth
+// of time; bench/output_overhead.sh). One frame is in flight at a time: handing over the
 // next waits for the last. A failed write is reported by the next call of
 // write() or finish(), with the message that names the file.
 #pragma once

@@ -16,6 +16,12 @@ add_library(grainlab_lua STATIC
   scene_frames.cpp
 )
 target_link_libraries(grainlab_lua PUBLIC grainlab_core grainlab_io PkgConfig::LUA PRIVATE grainlab_warnings)
+# guarded<F> checks every binding's stack balance (lua_util.hpp) in debug and
+# sanitizer builds, or when asked for.
+option(GRAINLAB_STACK_CHECK "Check the Lua stack balance of every binding call" OFF)
+if(GRAINLAB_STACK_CHECK OR GRAINLAB_SANITIZE OR CMAKE_BUILD_TYPE STREQUAL "Debug")
+  target_compile_definitions(grainlab_lua PUBLIC GRAINLAB_STACK_CHECK)
+endif()
 target_compile_definitions(grainlab_lua PRIVATE GRAINLAB_VERSION="${PROJECT_VERSION}"
                                                 GRAINLAB_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 

@@ -1,4 +1,5 @@
-// Methods of Disk and Wall handles: thin wrappers (check, call the core, push).
+// Methods of the Disk, Wall, Material, Clump, ClumpTemplate and Servo handles
+// (the ShearCell's are in lua_shear.cpp): thin wrappers (check, call the core, push).
 #include <cmath>
 
 #include "core/error.hpp"
@@ -25,6 +26,19 @@ Handle& check_handle(lua_State* L, int index, const char* type, const char* wher
     lua_pop(L, 1);
     if (!box || box->session != h->session) raise(L, std::string(where) + ": the scene was closed");
     return *h;
+}
+
+std::uint32_t handle_arg(lua_State* L, int index, const char* type, const Session& s, const std::string& where) {
+    const Handle& h = check_handle(L, index, type, where.c_str());
+    if (h.session != &s) raise(L, where + " belongs to another scene");
+    return h.id;
+}
+
+std::uint32_t handle_option(lua_State* L, Options& o, const char* key, const char* type, const Session& s) {
+    o.push(key);
+    const std::uint32_t id = handle_arg(L, -1, type, s, o.where() + ": " + key);
+    lua_pop(L, 1);
+    return id;
 }
 
 void push_handle(lua_State* L, int scene_index, const char* type, std::uint32_t id) {

@@ -78,7 +78,7 @@ int params(lua_State* L) {
     lua_pushboolean(L, 1);
     lua_rawsetp(L, LUA_REGISTRYINDEX, &kCliUsedKey);
     record_params(L, 3);   // for the provenance of the outputs
-    lua_pushvalue(L, 3);
+    lua_replace(L, 2);     // the result in the cli table's place: the stack as found plus the result
     return 1;
 }
 

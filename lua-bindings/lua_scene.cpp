@@ -107,10 +107,8 @@ std::uint32_t material_arg(lua_State* L, Options& o, Session& s) {
         if (s.scene.materials().size() == 0) raise(L, o.where() + ": missing option 'material' (no material yet)");
         return 0;   // the first material is the default
     }
-    Handle& h = check_handle(L, -1, kMaterialType, (o.where() + ": material").c_str());
-    if (h.session != &s) raise(L, o.where() + ": material belongs to another scene");
     lua_pop(L, 1);
-    return h.id;
+    return handle_option(L, o, "material", kMaterialType, s);
 }
 
 // threads = 1 or 2 (results are the same bit for bit; 2 is faster on two free cores).
@@ -230,11 +228,7 @@ int scene_clump_template(lua_State* L) {
 }
 
 std::uint32_t template_arg(lua_State* L, Options& o, Session& s) {
-    o.push("template");
-    Handle& h = check_handle(L, -1, kTemplateType, (o.where() + ": template").c_str());
-    if (h.session != &s) raise(L, o.where() + ": template belongs to another scene");
-    lua_pop(L, 1);
-    return h.id;
+    return handle_option(L, o, "template", kTemplateType, s);
 }
 
 // scene:clump{template =, x =, y =, radius = (equal-area R2), angle = 0, vx, vy, omega, material, fix}
@@ -258,12 +252,6 @@ int scene_clump(lua_State* L) {
     return 1;
 }
 
-std::uint32_t wall_arg(lua_State* L, int index, Session& s, const std::string& where) {
-    Handle& h = check_handle(L, index, kWallType, where.c_str());
-    if (h.session != &s) raise(L, where + ": wall belongs to another scene");
-    return h.id;
-}
-
 // scene:servo{walls = {w, ...}, stress =, alpha = 0.5, max_speed = 1, span = {wa, wb},
 //             tolerance = 5e-3, hold = 100}
 int scene_servo(lua_State* L) {
@@ -273,7 +261,7 @@ int scene_servo(lua_State* L) {
     if (o.push("walls") != LUA_TTABLE) raise(L, "scene:servo: walls must be a table of walls");
     for (lua_Integer k = 1; k <= luaL_len(L, -1); ++k) {
         lua_rawgeti(L, -1, k);
-        d.walls.push_back(wall_arg(L, -1, s, "scene:servo: walls[" + std::to_string(k) + "]"));
+        d.walls.push_back(handle_arg(L, -1, kWallType, s, "scene:servo: walls[" + std::to_string(k) + "]"));
         lua_pop(L, 1);
     }
     lua_pop(L, 1);
@@ -288,7 +276,8 @@ int scene_servo(lua_State* L) {
         if (!lua_istable(L, -1) || luaL_len(L, -1) != 2) raise(L, "scene:servo: span must be {wall, wall}");
         lua_rawgeti(L, -1, 1);
         lua_rawgeti(L, -2, 2);
-        d.span = std::make_pair(wall_arg(L, -2, s, "scene:servo: span[1]"), wall_arg(L, -1, s, "scene:servo: span[2]"));
+        d.span = std::make_pair(handle_arg(L, -2, kWallType, s, "scene:servo: span[1]"),
+                                handle_arg(L, -1, kWallType, s, "scene:servo: span[2]"));
         lua_pop(L, 2);
     }
     lua_pop(L, 1);
@@ -441,13 +430,8 @@ int scene_box(lua_State* L) {
     // Per-side materials, e.g. softer lateral walls.
     std::uint32_t side_mat[4] = {mat, mat, mat, mat};
     const char* side_names[4] = {"bottom_material", "right_material", "top_material", "left_material"};
-    for (int k = 0; k < 4; ++k) {
-        if (o.push(side_names[k]) != LUA_TNIL) {
-            Handle& h = check_handle(L, -1, kMaterialType, "scene:box: material");
-            side_mat[k] = h.id;
-        }
-        lua_pop(L, 1);
-    }
+    for (int k = 0; k < 4; ++k)
+        if (o.has(side_names[k])) side_mat[k] = handle_option(L, o, side_names[k], kMaterialType, s);
     // Walls reach past the corners by this fraction of the side, so that a
     // sample whose walls move keeps closed corners.
     const double extend = o.number("extend", 0.0);
@@ -524,6 +508,7 @@ int scene_step(lua_State* L) {
 
 // scene:run{steps = N, ["until"] = function, check_every = 100} -> steps taken
 int scene_run(lua_State* L) {
+    const int given = lua_gettop(L);
     Session& s = self(L, "scene:run");
     Options o(L, 2, "scene:run");
     RunRequest r;
@@ -556,7 +541,9 @@ int scene_run(lua_State* L) {
         int ref;
         ~Unref() { luaL_unref(L, LUA_REGISTRYINDEX, ref); }
     } unref_until{L, r.until_ref}, unref_progress{L, r.progress_ref};
-    lua_pushinteger(L, lua_Integer(run(L, s, r)));
+    const std::uint64_t taken = run(L, s, r);
+    lua_settop(L, given);   // the functions kept above: referenced, no longer needed on the stack
+    lua_pushinteger(L, lua_Integer(taken));
     return 1;
 }
 
@@ -569,8 +556,9 @@ int scene_every(lua_State* L) {
     luaL_checktype(L, 3, LUA_TFUNCTION);
     lua_pushvalue(L, 3);
     const int ref = luaL_ref(L, LUA_REGISTRYINDEX);
-    s.callbacks.push_back({std::uint64_t(n), s.scene.steps() + std::uint64_t(n), ref});
-    lua_pushinteger(L, ref);
+    const std::uint64_t token = s.next_token++;
+    s.callbacks.push_back({std::uint64_t(n), s.scene.steps() + std::uint64_t(n), ref, token});
+    lua_pushinteger(L, lua_Integer(token));
     return 1;
 }
 
@@ -579,7 +567,7 @@ int scene_cancel(lua_State* L) {
     const lua_Integer token = luaL_checkinteger(L, 2);
     if (s.running) raise(L, "scene:cancel: callbacks cannot be cancelled while the scene runs");
     for (std::size_t k = 0; k < s.callbacks.size(); ++k) {
-        if (s.callbacks[k].ref != token) continue;
+        if (lua_Integer(s.callbacks[k].token) != token) continue;
         luaL_unref(L, LUA_REGISTRYINDEX, s.callbacks[k].ref);
         s.callbacks.erase(s.callbacks.begin() + std::ptrdiff_t(k));
         return 0;
@@ -680,7 +668,7 @@ int scene_history(lua_State* L) {
     }
     lua_pop(L, 1);
     o.done();
-    auto obs = std::make_unique<HistoryObserver>(main_thread(L), std::uint64_t(every), file, std::move(columns), s.scene);
+    auto obs = std::make_unique<HistoryObserver>(main_thread(L), std::uint64_t(every), file, std::move(columns));
     refs.refs.clear();
     obs->next = s.scene.steps();
     s.observers.push_back(std::move(obs));

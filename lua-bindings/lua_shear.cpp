@@ -33,22 +33,14 @@ namespace {
 
 constexpr const char* kShearCellType = "grainlab.ShearCell";
 
-std::uint32_t wall_of(lua_State* L, Options& o, Session& s, const char* key) {
-    o.push(key);
-    Handle& h = check_handle(L, -1, kWallType, (o.where() + ": " + key).c_str());
-    if (h.session != &s) raise(L, o.where() + ": " + key + " belongs to another scene");
-    lua_pop(L, 1);
-    return h.id;
-}
-
 int scene_shear_cell(lua_State* L) {
     Session& s = check_session(L, 1, "scene:shear_cell");
     Options o(L, 2, "scene:shear_cell");
     ShearCellDef d;
-    d.bottom = wall_of(L, o, s, "bottom");
-    d.right = wall_of(L, o, s, "right");
-    d.top = wall_of(L, o, s, "top");
-    d.left = wall_of(L, o, s, "left");
+    d.bottom = handle_option(L, o, "bottom", kWallType, s);
+    d.right = handle_option(L, o, "right", kWallType, s);
+    d.top = handle_option(L, o, "top", kWallType, s);
+    d.left = handle_option(L, o, "left", kWallType, s);
     d.omega = o.number("omega");
     d.ramp_time = o.number("ramp_time", 0.0);
     d.hold_mid_height = o.boolean("hold_mid_height", true);

@@ -10,6 +10,13 @@ void raise(lua_State* L, const std::string& msg) {
     throw std::logic_error("unreachable: luaL_error returned");
 }
 
+void raise_unbalanced(lua_State* L, int excess, int results) {
+    lua_Debug ar{};
+    const char* name = lua_getstack(L, 0, &ar) && lua_getinfo(L, "n", &ar) && ar.name ? ar.name : "a binding";
+    raise(L, std::string("internal error: ") + name + " left " + std::to_string(excess) +
+                 " values on the stack beyond its " + std::to_string(results) + " results");
+}
+
 Options::Options(lua_State* L, int index, std::string where)
     : L_(L), index_(lua_absindex(L, index)), where_(std::move(where)) {
     if (!lua_istable(L, index_))

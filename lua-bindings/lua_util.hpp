@@ -22,27 +22,44 @@ namespace grainlab::lua {
 
 [[noreturn]] void raise(lua_State* L, const std::string& msg);
 
+// Checks that a C function leaves the stack as it found it plus its results
+// (anything else below them is a leak: a loop calling the binding grows the
+// stack until Lua's limit).
+class StackGuard {
+public:
+    explicit StackGuard(lua_State* L) : L_(L), base_(lua_gettop(L)) {}
+    // Values beyond `results` the function left (negative: it removed some of its arguments).
+    int excess(int results) const { return lua_gettop(L_) - base_ - results; }
+
+private:
+    lua_State* L_;
+    int base_;
+};
+
+// Raises "<binding> left N values on the stack ...", naming the binding running.
+[[noreturn]] void raise_unbalanced(lua_State* L, int excess, int results);
+
+// Every binding is wrapped in guarded<F>. In debug and sanitizer builds
+// (GRAINLAB_STACK_CHECK, lua-bindings/CMakeLists.txt) it also checks the
+// stack's balance, so that tests/lua/stack_balance.lua, which calls every
+// binding, fails on a leak.
 template <lua_CFunction F>
 int guarded(lua_State* L) {
     std::string error;
     try {
+#ifdef GRAINLAB_STACK_CHECK
+        const StackGuard guard(L);
+        const int results = F(L);
+        if (const int excess = guard.excess(results)) raise_unbalanced(L, excess, results);
+        return results;
+#else
         return F(L);
+#endif
     } catch (const std::exception& e) {
         error = e.what();
     }
     raise(L, error);
 }
-
-// Checks that a C function leaves the stack as it found it (plus `pushed`).
-class StackGuard {
-public:
-    explicit StackGuard(lua_State* L, int pushed = 0) : L_(L), top_(lua_gettop(L) + pushed) {}
-    bool balanced() const { return lua_gettop(L_) == top_; }
-
-private:
-    lua_State* L_;
-    int top_;
-};
 
 // Reads a table of named options. Every read marks its key; done() raises
 // on any key nobody read, so a typo is an error, not a silent default.

@@ -113,7 +113,7 @@ std::vector<io::HistoryColumnSpec> HistoryObserver::specs(const std::vector<Hist
 }
 
 HistoryObserver::HistoryObserver(lua_State* L, std::uint64_t every, const std::string& path,
-                                 std::vector<HistoryColumn> columns, const Scene&)
+                                 std::vector<HistoryColumn> columns)
     : Observer(every),
       columns_(std::move(columns)),
       claim_(path, "history file"),

@@ -67,8 +67,7 @@ class HistoryObserver : public Observer {
 public:
     // Owns the registry references of the Lua columns (released with L, even
     // if no row was ever recorded).
-    HistoryObserver(lua_State* L, std::uint64_t every, const std::string& path, std::vector<HistoryColumn> columns,
-                    const Scene& scene);
+    HistoryObserver(lua_State* L, std::uint64_t every, const std::string& path, std::vector<HistoryColumn> columns);
     ~HistoryObserver() override;
     void observe(lua_State* L, Session& s) override;
     void close() override;

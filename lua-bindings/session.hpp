@@ -34,7 +34,8 @@ private:
 struct Callback {
     std::uint64_t every;
     std::uint64_t next;
-    int ref;   // LUA_REGISTRYINDEX reference to the function
+    int ref;                // LUA_REGISTRYINDEX reference to the function
+    std::uint64_t token;    // what scene:every returned; never reused within the scene
 };
 
 struct Session;
@@ -47,6 +48,9 @@ struct Session {
     ~Session();
     Scene scene;
     std::vector<Callback> callbacks;
+    // Tokens count up per scene: a registry reference, which Lua recycles,
+    // let a stale token cancel a newer callback.
+    std::uint64_t next_token = 1;
     std::vector<std::unique_ptr<Observer>> observers;
     bool running = false;     // inside run() or a callback: stepping again is refused
     // Inside observe_now(), whose history columns are Lua functions: adding,

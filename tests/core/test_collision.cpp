@@ -117,5 +117,63 @@ TEST_P(DampedCollision, RestitutionAndDuration) {
 
 INSTANTIATE_TEST_SUITE_P(Ratios, DampedCollision, ::testing::Values(0.1, 0.3));
 
+// Coincident centres: one rule (core/contact_normal.hpp) for the contact
+// kernels, Scene::contact_counts and Scene::for_each_contact. Two disks at one
+// centre are a contact of overlap r1 + r2 pushed apart along x (it divided by
+// zero: NaN forces); a disk centred on a wall line is pushed to the wall's
+// left side. Counted, visited and stepped alike.
+TEST(Collision, CoincidentCentresAreOneContactEverywhere) {
+    Material m;
+    m.density = 2650.0, m.kn = 1e6, m.friction = 0.0;
+    SceneSettings set;
+    set.dt = 1e-7;
+    Scene s(set);
+    s.add_material(m);
+    DiskDef a;
+    a.x = 0.01, a.y = 0.02, a.radius = 1e-3;
+    DiskDef b = a;
+    b.radius = 1.5e-3;
+    DiskDef c;
+    c.x = 0.1, c.y = 0.0, c.radius = 1e-3;
+    const std::uint32_t ia = s.add_disk(a), ib = s.add_disk(b), ic = s.add_disk(c);
+    WallDef w;
+    w.a = {0.09, 0.0}, w.b = {0.11, 0.0};   // along +x: its left side is +y
+    s.add_wall(w);
+    s.step_bound();   // builds the pair list
+
+    const ContactCounts counts = s.contact_counts();
+    EXPECT_EQ(counts.disk_disk, 1u);
+    EXPECT_EQ(counts.disk_wall, 1u);
+    std::size_t visited = 0;
+    s.for_each_contact([&](const ContactInfo& ci) {
+        ++visited;
+        EXPECT_TRUE(std::isfinite(ci.normal.x) && std::isfinite(ci.normal.y));
+        if (ci.body_b >= 0) {
+            EXPECT_EQ(ci.normal.x, 1.0);
+            EXPECT_EQ(ci.normal.y, 0.0);
+            EXPECT_DOUBLE_EQ(ci.overlap, a.radius + b.radius);
+        } else {
+            EXPECT_EQ(ci.normal.x, 0.0);
+            EXPECT_EQ(ci.normal.y, -1.0);   // from the disk towards the wall
+            EXPECT_DOUBLE_EQ(ci.overlap, c.radius);
+        }
+    });
+    EXPECT_EQ(visited, counts.total());
+    EXPECT_EQ(s.contact_count(), visited);
+
+    // One step from rest: v = F dt / m with F = k (r1 + r2) for the pair
+    // (series stiffness k = kn / 2), k r for the wall contact.
+    s.step(1);
+    const double k = series_k(m.kn, m.kn);
+    const double fa = k * (a.radius + b.radius), fc = k * c.radius;
+    // Round-off only: a few ulps of the products, 1e-12 relative is far above it.
+    auto near = [](double got, double want) { EXPECT_NEAR(got, want, 1e-12 * std::fabs(want)); };
+    near(body(s, ia).vx, -fa * set.dt / disk_mass(m.density, a.radius));
+    near(body(s, ib).vx, fa * set.dt / disk_mass(m.density, b.radius));
+    EXPECT_EQ(body(s, ia).vy, 0.0);
+    near(body(s, ic).vy, fc * set.dt / disk_mass(m.density, c.radius));
+    EXPECT_EQ(body(s, ic).vx, 0.0);
+}
+
 }  // namespace
 }  // namespace grainlab::testing

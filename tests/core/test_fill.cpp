@@ -83,6 +83,15 @@ TEST(Fill, ImpossibleFillThrowsNamingFill) {
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("fill"), std::string::npos) << e.what();
     }
+    // All or nothing: the disks placed before the one that found no place are not kept.
+    EXPECT_EQ(s.disks().size(), 0u);
+    // Nor beside bodies already there: the scene is as it was.
+    DiskDef d;
+    d.x = d.y = 5e-3, d.radius = 1e-3;
+    s.add_disk(d);
+    EXPECT_THROW(fill_disks(s, f), InputError);
+    EXPECT_EQ(s.disks().size(), 1u);
+    EXPECT_EQ(s.body_count(), 1u);
     // A region narrower than one disk is refused before any placement.
     f.xmax = 1e-3;
     EXPECT_THROW(fill_disks(s, f), InputError);

@@ -17,6 +17,8 @@
 namespace grainlab::testing {
 namespace {
 
+double mean(const Tensor2& t) { return 0.5 * (t.xx + t.yy); }
+
 constexpr double kDeg = M_PI / 180.0;
 
 // sigma = p e e^T with e = (cos a, sin a): a uniaxial tensor whose major
@@ -161,16 +163,16 @@ TEST(Region, StressOverARegionHoldingEveryBodyIsTheSampleStress) {
                                            "test");
     const StressTensor whole = contact_stress(s, all.area());
     const StressTensor part = contact_stress(s, all);
-    EXPECT_GT(whole.mean(), 0.0);
-    EXPECT_NEAR(part.xx, whole.xx, 1e-12 * std::fabs(whole.mean()));
-    EXPECT_NEAR(part.yy, whole.yy, 1e-12 * std::fabs(whole.mean()));
-    EXPECT_NEAR(part.xy, whole.xy, 1e-12 * std::fabs(whole.mean()));
+    EXPECT_GT(mean(whole), 0.0);
+    EXPECT_NEAR(part.xx, whole.xx, 1e-12 * std::fabs(mean(whole)));
+    EXPECT_NEAR(part.yy, whole.yy, 1e-12 * std::fabs(mean(whole)));
+    EXPECT_NEAR(part.xy, whole.xy, 1e-12 * std::fabs(mean(whole)));
     // The bottom half holds about half the bodies, over half the area: the same mean
     // stress to the sample's heterogeneity (a compressed lattice: within 20%).
     const double ym = 0.5 * (box.ymin + box.ymax);
     const ConvexRegion lower =
         convex_region({{box.xmin, box.ymin}, {box.xmax, box.ymin}, {box.xmax, ym}, {box.xmin, ym}}, "test");
-    EXPECT_NEAR(contact_stress(s, lower).mean() / whole.mean(), 1.0, 0.2);
+    EXPECT_NEAR(mean(contact_stress(s, lower)) / mean(whole), 1.0, 0.2);
 }
 
 }  // namespace

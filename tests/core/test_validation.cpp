@@ -1,4 +1,6 @@
 // Bad input is refused with an InputError whose message names the field.
+#include <array>
+#include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -58,6 +60,35 @@ TEST(Validation, RemovedBodyIdSaysWasRemoved) {
     // The other body is still reachable, now in row 0.
     EXPECT_EQ(s.disk_row(b), 0u);
     EXPECT_EQ(s.disks().kin[0].x, 1.0);
+}
+
+// A vector or a range is checked component by component: the error names the
+// component that is wrong and gives its own value (it used to name "velocity"
+// with the value of vx whichever component was NaN).
+TEST(Validation, CompoundFieldsNameEachComponentWithItsValue) {
+    const double nan = std::nan("");
+    Scene s;
+    s.add_material(Material{});
+    DiskDef d;
+    d.radius = 1e-3;
+    d.vx = 0.25, d.vy = nan;
+    EXPECT_MENTIONS(error_of([&] { s.add_disk(d); }), "disk: vy must be finite, got nan");
+    d.vy = 0.0, d.omega = INFINITY;
+    EXPECT_MENTIONS(error_of([&] { s.add_disk(d); }), "disk: omega must be finite, got inf");
+    d.omega = 0.0, d.y = -INFINITY;
+    EXPECT_MENTIONS(error_of([&] { s.add_disk(d); }), "disk: y must be finite, got -inf");
+    WallDef w;
+    w.a = {0.0, 0.0}, w.b = {1.0, nan};
+    EXPECT_MENTIONS(error_of([&] { s.add_wall(w); }), "wall: to y must be finite, got nan");
+    SceneSettings set;
+    set.gravity = {-9.81, nan};
+    EXPECT_MENTIONS(error_of([&] { validate(set, "scene"); }), "scene: gravity y must be finite, got nan");
+    set.gravity = {};
+    set.domain = std::array<double, 4>{0.0, 0.0, 1.0, -2.0};
+    EXPECT_MENTIONS(error_of([&] { validate(set, "scene"); }), "domain ymax must be > ymin = 0, got -2");
+    EXPECT_MENTIONS(error_of([&] { s.set_applied_load(0, {0.0, 0.0}, nan); }), "disk:apply: torque must be finite, got nan");
+    EXPECT_EQ(s.disks().size(), 0u);
+    EXPECT_EQ(s.walls().size(), 0u);
 }
 
 }  // namespace

@@ -105,3 +105,8 @@ add_test(NAME lua_checkpoint_faults COMMAND grainlab ${lua_dir}/checkpoint_fault
 add_test(NAME lua_study_small COMMAND grainlab ${lua_dir}/study_small.lua exe=${exe}
          examples=${PROJECT_SOURCE_DIR}/examples out=${CMAKE_CURRENT_BINARY_DIR}/study-small
          WORKING_DIRECTORY ${lua_dir})
+# Handles and tokens that cannot alias; a fill that fails adds nothing.
+add_test(NAME lua_handles COMMAND grainlab ${lua_dir}/handles.lua WORKING_DIRECTORY ${lua_dir})
+# Every binding called once; in debug and sanitizer builds each checks its stack balance.
+add_test(NAME lua_stack_balance COMMAND grainlab ${lua_dir}/stack_balance.lua dir=${CMAKE_CURRENT_BINARY_DIR}/stack-balance
+         WORKING_DIRECTORY ${lua_dir})
