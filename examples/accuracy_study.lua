@@ -43,6 +43,7 @@ local p = grainlab.params{
     shear_count = 5148,
     jobs = 0,
     nice = 0,
+    every = 60,                 -- seconds between two status prints while the runs go on
 }
 
 local function list(text)
@@ -114,4 +115,4 @@ for _, test in ipairs(tests) do
         end
     end
 end
-plan:main{action = p.action, jobs = p.jobs, nice = p.nice, collector = "collect_accuracy.py"}
+plan:main{action = p.action, jobs = p.jobs, nice = p.nice, every = p.every, collector = "collect_accuracy.py"}

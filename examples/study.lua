@@ -29,6 +29,7 @@ local p = grainlab.params{
     shear_extra = "",           -- further key=value for every simple shear run, e.g. "final_gamma=0.05"
     jobs = 0,                   -- runs at once (0: the core count)
     nice = 0,                   -- niceness of the runs
+    every = 60,                 -- seconds between two status prints while the runs go on
 }
 
 local function list(text)
@@ -64,4 +65,4 @@ for _, test in ipairs(list(p.tests)) do
         end
     end
 end
-plan:main{action = p.action, jobs = p.jobs, nice = p.nice, collector = "collect_study.py"}
+plan:main{action = p.action, jobs = p.jobs, nice = p.nice, every = p.every, collector = "collect_study.py"}

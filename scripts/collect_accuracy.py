@@ -57,7 +57,7 @@ def summarise(rows, example, family, knob):
         if not runs:
             continue
         s = {m: study_runs.mean_spread([metric(r, m) for r in runs]) for m in METRICS[example]}
-        s["wall"] = study_runs.mean_spread([r["wall"] for r in runs])
+        s["wall"] = study_runs.mean_spread([r["cpu"] for r in runs])
         out[v] = s
     return out
 
@@ -90,8 +90,9 @@ def main(argv):
     md = [f"# Accuracy against cost{' (PARTIAL)' if done < len(rows) else ''}", "",
           f"{done} of {len(rows)} runs done. Changes are relative to the knob's most accurate setting run "
           "(marked ref): (seed mean - reference seed mean) / |reference|; theta_sigma_25 in degrees / 45. "
-          "Spread: sample standard deviation over the seeds, relative to the mean. Wall time: one run, whole "
-          "script (generation, consolidation, shear), single thread, seed mean.", ""]
+          "Spread: sample standard deviation over the seeds, relative to the mean. Cost: CPU time of one run, whole "
+          "script (generation, consolidation, shear), single thread (= its wall time on an idle machine; the "
+          "machine was shared, which inflates wall times), seed mean.", ""]
     recommend = {}
     with h5py.File(os.path.join(out, "accuracy.h5"), "w") as h5:
         for example in ("biaxial", "simple_shear"):
@@ -99,7 +100,12 @@ def main(argv):
             if not ex_rows:
                 continue
             knobs = [k for k in KNOBS if any(r["knob"] == k for r in ex_rows)]
-            fig, axes = plt.subplots(1, len(knobs), figsize=(3.6 * len(knobs), 3.8), squeeze=False, sharey=True)
+            ncols = min(3, len(knobs))
+            nrows = (len(knobs) + ncols - 1) // ncols
+            fig, grid = plt.subplots(nrows, ncols, figsize=(4.2 * ncols, 3.6 * nrows), squeeze=False, sharey=True)
+            axes = [list(grid.flat)]
+            for ax in axes[0][len(knobs):]:
+                ax.set_visible(False)
             md += [f"## {example.replace('_', ' ')}", ""]
             for ax, knob in zip(axes[0], knobs):
                 for fi, family in enumerate(("clumps", "disks")):
@@ -111,7 +117,7 @@ def main(argv):
                     g = h5.require_group(f"{example}/{family}/{knob}")
                     g.attrs["reference"] = ref_v
                     md += [f"### {knob}: {FAMILY[family]} ({family}), reference {ref_v}", ""]
-                    head = "| value | seeds | wall [s] | " + " | ".join(
+                    head = "| value | seeds | CPU [s] | " + " | ".join(
                         f"{m} | Δ{m}" for m in METRICS[example]) + " |"
                     md += [head, "|---" * (3 + 2 * len(METRICS[example])) + "|"]
                     for v, sv in s.items():
@@ -161,12 +167,13 @@ def main(argv):
                         ax.axhline(floor, color="k", ls=":" if family == "clumps" else "-.", lw=0.8,
                                    label=f"{METRICS[example][0]} seed spread {FAMILY[family]}")
                 ax.set_title(knob, fontsize=9)
-                ax.set_xlabel("wall time per run [s]")
+                ax.set_xlabel("CPU time per run [s] (1 thread)")
                 ax.set_yscale("symlog", linthresh=0.1)
                 ax.grid(alpha=0.3)
-            axes[0][0].set_ylabel("|change| against the reference [%]")
-            axes[0][-1].legend(fontsize=5, loc="upper right")
-            fig.suptitle(f"{example.replace('_', ' ')}: accuracy against wall time (o-: CP, s--: RL)", fontsize=10)
+            for row in grid:
+                row[0].set_ylabel("|change| against the reference [%]")
+            axes[0][0].legend(fontsize=6, loc="upper right", ncol=2)
+            fig.suptitle(f"{example.replace('_', ' ')}: accuracy against cost (o-: CP, s--: RL)", fontsize=10)
             fig.tight_layout()
             name = f"error_vs_wall_{example}.png"
             fig.savefig(os.path.join(out, "figures", name), dpi=110)
@@ -176,7 +183,7 @@ def main(argv):
         md += ["## Recommended inertial number for a target error", "",
                "The largest inertial number run whose judged results (biaxial: q_max, q_res, E, nu; simple shear: "
                "peak tau/sigma_v, theta_sigma at 25%) are all within the target of the I -> 0 extrapolation, "
-               "with the wall time of one run there. The other knobs at the study's settings (dt_safety 0.8, "
+               "with the CPU time of one run there (single thread: its wall time on an idle machine). The other knobs at the study's settings (dt_safety 0.8, "
                "local damping 0.7, skin 0.2 r, k_r 500 N m per body, full size).", "",
                "| test | family | 1% | 3% | 10% |", "|---|---|---|---|---|"]
         for (example, family), by_tol in recommend.items():

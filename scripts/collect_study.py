@@ -30,18 +30,20 @@ FAMILY = {"clumps": "CP (binary clumps)", "disks": "RL (disks with rolling resis
 # (attribute, label, scale): the paper's rows, then what the comparison needs.
 BIAXIAL_ROWS = [("q_max", "q_max [MPa]", 1e-6), ("q_res", "q_res [MPa]", 1e-6), ("E", "E [MPa]", 1e-6),
                 ("nu", "nu", 1), ("eps_v_max", "eps_v,max [%]", 100),
-                ("porosity_shear_start", "porosity at the start of shear", 1), ("wall", "wall time [s]", 1)]
+                ("porosity_shear_start", "porosity at the start of shear", 1), ("wall", "wall time [s]", 1),
+                ("cpu", "CPU time [s]", 1)]
 SHEAR_ROWS = [("stress_ratio_max", "peak tau/sigma_v", 1), ("noncoaxiality_5", "non-coaxiality at gamma 5% [deg]", 1),
               ("noncoaxiality_10", "non-coaxiality at gamma 10% [deg]", 1),
               ("noncoaxiality_25", "non-coaxiality at gamma 25% [deg]", 1),
               ("theta_sigma_25", "theta_sigma at gamma 25% [deg]", 1),
               ("eps_v_max", "eps_v,max [%]", 100), ("dilatancy", "dilatancy -d eps_v/d gamma (last 5%)", 1),
-              ("porosity_shear_start", "porosity at the start of shear", 1), ("wall", "wall time [s]", 1)]
+              ("porosity_shear_start", "porosity at the start of shear", 1), ("wall", "wall time [s]", 1),
+                ("cpu", "CPU time [s]", 1)]
 
 
 def value(row, key):
-    if key == "wall":
-        return row["wall"]
+    if key in ("wall", "cpu"):
+        return row[key]
     v = row["attrs"].get(key)
     return float(v) if v is not None and not isinstance(v, str) else math.nan
 

@@ -2,6 +2,7 @@
 shared by scripts/collect_study.py and scripts/collect_accuracy.py."""
 import math
 import os
+import re
 
 import h5py
 import numpy as np
@@ -14,7 +15,10 @@ def text(v):
 def read_experiments(out):
     """The rows of experiments.tsv, each with `done` (the run's folder has `done`)
     and, for a done run, `attrs` (the history's root attributes) and `wall`
-    (the run's wall time in seconds, grainlab's wall_seconds)."""
+    (the run's wall time in seconds, grainlab's wall_seconds) and `cpu` (its CPU
+    time, from the example's last line in the log: "... s CPU, ... s wall in all";
+    a single-threaded run's CPU time is its wall time on an idle machine, and
+    what a machine shared with other work does not inflate)."""
     rows = []
     with open(os.path.join(out, "experiments.tsv")) as f:
         header = f.readline().rstrip("\n").split("\t")
@@ -27,6 +31,9 @@ def read_experiments(out):
                 with h5py.File(os.path.join(row["dir"], "history.h5"), "r") as h:
                     row["attrs"] = {k: text(v) for k, v in h.attrs.items()}
                 row["wall"] = float(row["attrs"].get("wall_seconds", math.nan))
+                with open(os.path.join(row["dir"], "log"), errors="replace") as log:
+                    found = re.findall(r"([0-9.]+) s CPU, [0-9.]+ s wall in all", log.read())
+                row["cpu"] = float(found[-1]) if found else math.nan
             rows.append(row)
     return rows
 

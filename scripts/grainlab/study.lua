@@ -7,7 +7,8 @@
 --   plan:add{example = "biaxial", params = {family = "clumps", delta = 1.1, seed = 1, count = 5792}, group = "paper"}
 --   plan:write()            -- out/jobs.txt, out/experiments.tsv, out/study.sbatch
 --   plan:status()           -- per run and overall: done / running / pending / stopped, ETA
---   plan:run{jobs = 2, nice = 5}   -- GNU parallel over jobs.txt; returns the number of failed runs
+--   plan:run{jobs = 2, nice = 5, every = 60}   -- GNU parallel over jobs.txt, the status every 60 s;
+--                                              -- returns the number of failed runs
 --   plan:main{action = "run" | "list" | "status" | "collect", jobs =, nice =, collector = "collect_study.py"}
 --       what a study script does last: write, then status / run / collect (scripts/<collector> OUT)
 -- A run's folder is named from its parameters (the same parameters give the
@@ -118,8 +119,11 @@ function Plan:command(run)
     for _, k in ipairs(fixed) do
         if run.params[k] == nil then args[#args + 1] = quote(k .. "=" .. format_value(self.fixed[k])) end
     end
-    return string.format('D=%s; test -e "$D/done" || { mkdir -p "$D" && %s %s %s out="$D" > "$D/log" 2>&1 '
-                         .. '&& touch "$D/done"; }', quote(run.dir), quote(self.grainlab),
+    -- flock (util-linux) holds <dir>/lock while the run lives (released when it dies, however it
+    -- dies): the status tells a running run from a killed one, and a second runner of the same
+    -- run fails at once instead of writing into the same folder.
+    return string.format('D=%s; test -e "$D/done" || { mkdir -p "$D" && flock -n "$D/lock" %s %s %s out="$D" '
+                         .. '> "$D/log" 2>&1 && touch "$D/done"; }', quote(run.dir), quote(self.grainlab),
                          quote(self.examples .. "/" .. run.example .. ".lua"), table.concat(args, " "))
 end
 
@@ -172,7 +176,7 @@ end
 
 -- A run's state: "done", "running" (its history's lock is held), "stopped"
 -- (started, not done, not running: killed or failed; the log says which), or
--- "pending"; with the log's last progress line and the wall time of a done run.
+-- "pending"; with the log's last line (the run's progress) and the wall time of a done run.
 function Plan:state(run)
     if exists(run.dir .. "/done") then
         local log = read_all(run.dir .. "/log") or ""
@@ -182,7 +186,7 @@ function Plan:state(run)
     if not log then return "pending" end
     local last = ""
     for line in log:gmatch("[^\r\n]+") do last = line end
-    local lock = run.dir .. "/history.h5.lock"
+    local lock = run.dir .. "/lock"
     if exists(lock) and not os.execute("flock -n " .. quote(lock) .. " true") then return "running", last end
     return "stopped", last
 end
@@ -212,24 +216,37 @@ function Plan:status(opts)
 end
 
 -- GNU parallel over jobs.txt: up to `jobs` runs at once (0: the core count),
--- each at `nice`; its --eta line shows running/done/left and the ETA, its
--- joblog every run's exit status and time. Returns the number of failed runs.
+-- each at `nice`; its joblog has every run's exit status and time. While it
+-- runs, the status (each running run's last progress line, the totals and the
+-- ETA) is printed every `every` seconds. Returns the number of failed runs.
 function Plan:run(opts)
     local o = options.check("plan:run", opts or {}, {
         jobs = {type = "integer", default = 0, check = options.at_least(0)},
         nice = {type = "integer", default = 0, check = options.closed(0, 19)},
-        eta = {type = "boolean", default = true},
+        every = {type = "integer", default = 60, check = options.at_least(1)},
     })
     local jobs = o.jobs > 0 and o.jobs or tonumber(shell_output("nproc"))
-    local cmd = string.format("nice -n %d parallel --will-cite --jobs %d %s--joblog %s < %s", o.nice, jobs,
-                              o.eta and "--eta " or "", quote(self.out .. "/joblog.txt"),
-                              quote(self.out .. "/jobs.txt"))
+    local rc_file = self.out .. "/parallel.rc"
+    os.remove(rc_file)
+    local cmd = string.format("nice -n %d parallel --will-cite --jobs %d --joblog %s < %s", o.nice, jobs,
+                              quote(self.out .. "/joblog.txt"), quote(self.out .. "/jobs.txt"))
     print("study: " .. cmd)
     local t0 = grainlab.clock()
-    local ok, _, code = os.execute(cmd)
+    local last = t0
+    os.execute(string.format("(%s; echo $? > %s) &", cmd, quote(rc_file)))
+    while not exists(rc_file) do
+        os.execute("sleep " .. math.min(o.every, 5))
+        if not exists(rc_file) and grainlab.clock() - last >= o.every then
+            last = grainlab.clock()
+            print(string.format("study: %.0f s", last - t0))
+            self:status{jobs = jobs}
+            io.stdout:flush()
+        end
+    end
+    local code = tonumber(read_all(rc_file)) or 1
     print(string.format("study: GNU parallel ended after %.1f s wall (%s)", grainlab.clock() - t0,
-                        ok and "every run succeeded" or string.format("%d run(s) failed: see their log", code or -1)))
-    return ok and 0 or (code or 1)
+                        code == 0 and "every run succeeded" or string.format("%d run(s) failed: see their log", code)))
+    return code
 end
 
 function Plan:main(opts)
@@ -238,6 +255,7 @@ function Plan:main(opts)
         jobs = {type = "integer", default = 0, check = options.at_least(0)},
         nice = {type = "integer", default = 0, check = options.closed(0, 19)},
         collector = {type = "string", required = true},
+        every = {type = "integer", default = 60, check = options.at_least(1)},
     })
     local n = self:write()
     print(string.format("study: %d runs; job list %s/jobs.txt, Slurm array %s/study.sbatch, experiments %s",
@@ -251,7 +269,7 @@ function Plan:main(opts)
     local failed = 0
     if o.action == "run" then
         self:status{jobs = jobs, quiet = true}
-        failed = self:run{jobs = jobs, nice = o.nice}
+        failed = self:run{jobs = jobs, nice = o.nice, every = o.every}
         self:status{jobs = jobs}
     end
     local collect = string.format("/usr/bin/python3 %s %s", quote(grainlab.scripts_dir .. "/" .. o.collector),

@@ -4,7 +4,8 @@
 -- table and the figures are made with finite values, that each table entry is
 -- the mean and sample standard deviation of the runs' own results (read back
 -- independently from each history.h5), and that a rerun skips the done runs
--- and reruns only the one whose `done` marker is gone (a killed run).
+-- and reruns only the one whose `done` marker is gone (a killed run), and
+-- that the status printed while the runs go on shows them running.
 --   grainlab study_small.lua exe=GRAINLAB examples=EXAMPLES_DIR out=DIR
 local p = grainlab.params{exe = "", examples = "", out = "study-small"}
 if p.exe == "" or p.examples == "" then error("give exe= and examples=") end
@@ -38,8 +39,11 @@ end
 os.execute(string.format("rm -rf %q", p.out))
 local args = "tests=biaxial families=clumps,disks deltas=1.10 seeds=2 biaxial_count=200 inertial_number=1e-3 "
              .. "biaxial_extra=final_strain=0.02 jobs=2"
-local first = run(args)
+local first = run(args .. " every=1")
 want(first:match("4 runs: 4 done, 0 running, 0 stopped"), "4 runs (2 experiments x 2 seeds) done by GNU parallel")
+-- The status while they ran (every second): runs seen running, each with its log's last line.
+want(first:match("runs: [0-3] done, [12] running") and first:match("\n  running  biaxial%-"),
+     "the status while the runs went on: done / running / pending and each running run")
 want(io.open(p.out .. "/study.sbatch") and io.open(p.out .. "/joblog.txt"), "the Slurm array script and parallel's joblog")
 
 -- Each table entry against the runs' own attributes.
