@@ -127,10 +127,13 @@ function Plan:command(run)
                          quote(self.examples .. "/" .. run.example .. ".lua"), table.concat(args, " "))
 end
 
+-- Written beside and renamed over: a runner reading the old file (GNU parallel
+-- reads jobs.txt as it goes) keeps reading the old one.
 local function write_file(path, text)
-    local f = assert(io.open(path, "w"))
+    local f = assert(io.open(path .. ".new", "w"))
     f:write(text)
     f:close()
+    assert(os.rename(path .. ".new", path))
 end
 
 function Plan:write()
@@ -257,15 +260,15 @@ function Plan:main(opts)
         collector = {type = "string", required = true},
         every = {type = "integer", default = 60, check = options.at_least(1)},
     })
-    local n = self:write()
-    print(string.format("study: %d runs; job list %s/jobs.txt, Slurm array %s/study.sbatch, experiments %s",
-                        n, self.out, self.out, "experiments.tsv"))
     local jobs = o.jobs > 0 and o.jobs or tonumber(shell_output("nproc"))
-    if o.action == "list" then return 0 end
-    if o.action == "status" then
+    if o.action == "status" then   -- reads only: a study running in the same folder is left as it is
         self:status{jobs = jobs}
         return 0
     end
+    local n = self:write()
+    print(string.format("study: %d runs; job list %s/jobs.txt, Slurm array %s/study.sbatch, experiments %s",
+                        n, self.out, self.out, "experiments.tsv"))
+    if o.action == "list" then return 0 end
     local failed = 0
     if o.action == "run" then
         self:status{jobs = jobs, quiet = true}
