@@ -100,7 +100,9 @@ Packing make_tiled_packing(const Packing& tile, std::size_t count) {
 }
 
 void start_compression(Packing& p, double speed) {
-    p.scene->wall(p.top_wall).velocity = {0.0, -speed};
+    WallMotion down;
+    down.velocity = Vec2{0.0, -speed};
+    p.scene->set_wall_motion(p.top_wall, down);
 }
 
 }  // namespace grainlab::bench

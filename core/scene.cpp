@@ -128,13 +128,26 @@ std::uint32_t Scene::add_servo(const ServoDef& def) {
     return static_cast<std::uint32_t>(servos_.size() - 1);
 }
 
-Servo& Scene::servo(std::uint32_t index) {
+const Servo& Scene::servo(std::uint32_t index) const {
     require(index < servos_.size(), "servo", "index", "an existing servo", index);
     return servos_[index];
 }
 
+void Scene::set_servo_target(std::uint32_t index, double target) {
+    ServoChange c;
+    c.target = target;
+    change_servo(index, c);
+}
+
+void Scene::enable_servo(std::uint32_t index, bool on) {
+    ServoChange c;
+    c.enabled = on;
+    change_servo(index, c);
+}
+
 void Scene::change_servo(std::uint32_t index, const ServoChange& change) {
-    Servo& s = servo(index);
+    (void)servo(index);   // checks the index
+    Servo& s = servos_[index];
     ServoDef d = s.def;
     if (change.target) d.target = *change.target;
     if (change.alpha) d.alpha = *change.alpha;
@@ -171,9 +184,25 @@ std::uint32_t Scene::add_shear_cell(const ShearCellDef& def) {
     return static_cast<std::uint32_t>(shear_cells_.size() - 1);
 }
 
-ShearCell& Scene::shear_cell(std::uint32_t index) {
+const ShearCell& Scene::shear_cell(std::uint32_t index) const {
     require(index < shear_cells_.size(), "shear cell", "index", "an existing shear cell", index);
     return shear_cells_[index];
+}
+
+void Scene::set_shear_rate(std::uint32_t index, double omega) {
+    require_finite(omega, "cell:set_omega", "omega");
+    (void)shear_cell(index);
+    shear_cells_[index].def.omega = omega;
+}
+
+void Scene::hold_shear_cell(std::uint32_t index, bool hold) {
+    (void)shear_cell(index);
+    shear_cells_[index].running = !hold;
+}
+
+void Scene::restart_shear_cell(std::uint32_t index, double omega, double ramp_time) {
+    (void)shear_cell(index);
+    grainlab::restart_shear_cell(shear_cells_[index], omega, ramp_time);
 }
 
 double Scene::solid_area() const {
@@ -311,9 +340,21 @@ std::size_t Scene::disk_row(std::uint32_t id) const {
     return row_of_id_[id];
 }
 
-DiskStore& Scene::disks_mutable() {
+void Scene::set_position(std::uint32_t id, Vec2 p) {
+    require_finite(p.x, "disk:set_position", "x");
+    require_finite(p.y, "disk:set_position", "y");
+    DiskKin& d = disks_.kin[disk_row(id)];
+    d.x = p.x;
+    d.y = p.y;
     dirty_ = true;
-    return disks_;
+}
+
+void Scene::set_fixity(std::uint32_t id, std::uint32_t fixity) {
+    require(fixity <= (kFixX | kFixY | kFixRotation), "disk:fix", "fixity", "a combination of x, y, rotation",
+            fixity);
+    disks_.kin[disk_row(id)].fixity = fixity;
+    // any_fixed_ (the integrator with held degrees of freedom) is refreshed by the rebuild.
+    dirty_ = true;
 }
 
 void Scene::set_velocity(std::uint32_t id, Vec2 v) {
@@ -342,13 +383,45 @@ std::size_t Scene::wall_index(std::uint32_t id) const {
     throw InputError(message("no wall with id ", id));
 }
 
-Wall& Scene::wall(std::uint32_t id) { return walls_[wall_index(id)]; }
+const Wall& Scene::wall(std::uint32_t id) const { return walls_[wall_index(id)]; }
+
+void Scene::set_wall_motion(std::uint32_t id, const WallMotion& motion) {
+    const char* where = "wall motion";
+    if (motion.velocity) {
+        require_finite(motion.velocity->x, where, "vx");
+        require_finite(motion.velocity->y, where, "vy");
+    }
+    if (motion.omega) require_finite(*motion.omega, where, "omega");
+    if (motion.pivot) {
+        require_finite(motion.pivot->x, where, "pivot x");
+        require_finite(motion.pivot->y, where, "pivot y");
+    }
+    Wall& w = walls_[wall_index(id)];
+    if (motion.velocity) w.velocity = *motion.velocity;
+    if (motion.omega) w.omega = *motion.omega;
+    if (motion.pivot) w.pivot = *motion.pivot;
+}
 
 void Scene::scale_radii(double factor) {
     require(std::isfinite(factor) && factor > 0, "scene:scale_radii", "factor", "> 0", factor);
+    // A clump grows about its centroid: offsets and radii by f (mass by f^2,
+    // inertia by f^4: refresh_mass_properties).
     for (std::size_t c = 0; c < clumps_.size(); ++c) {
-        // A clump grows about its centroid: offsets and radii by f, mass by f^2, inertia by f^4.
         clumps_.scale[c] *= factor;
+        for (std::uint32_t m = clumps_.first[c]; m < clumps_.first[c + 1]; ++m) {
+            clumps_.member_offset[m] = factor * clumps_.member_offset[m];
+            disks_.kin[clumps_.member_row[m]].r *= factor;
+        }
+    }
+    for (std::size_t k = 0; k < disks_.size(); ++k)
+        if (disks_.clump[k] == kNoClump) disks_.kin[k].r *= factor;
+    refresh_mass_properties();
+    for (std::size_t c = 0; c < clumps_.size(); ++c) place_members(c);
+    dirty_ = true;
+}
+
+void Scene::refresh_mass_properties() {
+    for (std::size_t c = 0; c < clumps_.size(); ++c) {
         const ClumpTemplate& t = templates_[clumps_.tmpl[c]];
         const double density = materials_.materials[disks_.kin[clumps_.member_row[clumps_.first[c]]].mat].density;
         const double s = clumps_.scale[c];
@@ -356,32 +429,28 @@ void Scene::scale_radii(double factor) {
         clumps_.inertia[c] = density * t.polar_moment * s * s * s * s;
         clumps_.inv_mass[c] = 1.0 / clumps_.mass[c];
         clumps_.inv_inertia[c] = 1.0 / clumps_.inertia[c];
+        // Members carry the clump's mass (the dashpot's effective mass) and inverses.
         for (std::uint32_t m = clumps_.first[c]; m < clumps_.first[c + 1]; ++m) {
-            clumps_.member_offset[m] = factor * clumps_.member_offset[m];
-            DiskKin& d = disks_.kin[clumps_.member_row[m]];
-            d.r *= factor;
-            d.m = clumps_.mass[c];
-            disks_.inv_mass[clumps_.member_row[m]] = clumps_.inv_mass[c];
-            disks_.inv_inertia[clumps_.member_row[m]] = clumps_.inv_inertia[c];
+            const std::uint32_t row = clumps_.member_row[m];
+            disks_.kin[row].m = clumps_.mass[c];
+            disks_.inv_mass[row] = clumps_.inv_mass[c];
+            disks_.inv_inertia[row] = clumps_.inv_inertia[c];
         }
-        place_members(c);
     }
     for (std::size_t k = 0; k < disks_.size(); ++k) {
         if (disks_.clump[k] != kNoClump) continue;
         DiskKin& d = disks_.kin[k];
-        d.r *= factor;
         d.m = materials_.materials[d.mat].density * M_PI * d.r * d.r;
         disks_.inv_mass[k] = 1.0 / d.m;
         disks_.inv_inertia[k] = 2.0 / (d.m * d.r * d.r);
     }
-    dirty_ = true;
 }
 
 void Scene::set_material(std::uint32_t index, const Material& m) {
     require(index < materials_.size(), "scene:set_material", "material", "an existing material", index);
     materials_.replace(index, m);
-    // Densities may have changed: masses follow.
-    scale_radii(1.0);
+    refresh_mass_properties();
+    if (settings_.dt <= 0) dirty_ = true;
 }
 
 void Scene::set_local_damping(double alpha) {

@@ -95,6 +95,12 @@ struct ContactInfo {
 // an exact test would miss loading contacts that slide.
 constexpr double kSlidingFraction = 1.0 - 1e-3;
 
+struct WallMotion {
+    std::optional<Vec2> velocity;   // [m/s]
+    std::optional<double> omega;    // [rad/s] about the pivot
+    std::optional<Vec2> pivot;
+};
+
 struct ContactCounts {
     std::size_t disk_disk = 0, disk_wall = 0;
     std::size_t total() const { return disk_disk + disk_wall; }
@@ -117,14 +123,21 @@ public:
     std::uint32_t add_clump(const ClumpDef& def);   // a body id, in the same id space as disks
     void remove_disk(std::uint32_t id);
     std::uint32_t add_servo(const ServoDef& def);   // an index
-    Servo& servo(std::uint32_t index);
-    // Change a servo's target or law; resets its convergence count.
+    const Servo& servo(std::uint32_t index) const;
+    // Change a servo's target or law, or switch it on or off; each resets its
+    // convergence count (convergence must be shown again from there).
     void change_servo(std::uint32_t index, const ServoChange& change);
+    void set_servo_target(std::uint32_t index, double target);
+    void enable_servo(std::uint32_t index, bool on);
     const std::vector<Servo>& servos() const { return servos_; }
     // Simple-shear kinematics over four walls (core/shear_cell.hpp), applied
     // every step after the servos.
     std::uint32_t add_shear_cell(const ShearCellDef& def);   // an index
-    ShearCell& shear_cell(std::uint32_t index);
+    const ShearCell& shear_cell(std::uint32_t index) const;
+    void set_shear_rate(std::uint32_t index, double omega);      // the ramp's target from now on
+    void hold_shear_cell(std::uint32_t index, bool hold);        // held: gamma stays
+    // w and its ramp from now, running (core/shear_cell.hpp, restart_shear_cell).
+    void restart_shear_cell(std::uint32_t index, double omega, double ramp_time);
     const std::vector<ShearCell>& shear_cells() const { return shear_cells_; }
     // Sum of the areas of all bodies (a clump's is its union's): the solid area for porosity.
     double solid_area() const;
@@ -150,7 +163,11 @@ public:
     std::size_t body_count() const { return free_disks() + clumps_.size(); }
     std::size_t free_disks() const;
     const DiskStore& disks() const { return disks_; }
-    DiskStore& disks_mutable();                      // marks pair list dirty
+    // A disk moved: the pair list is rebuilt before the next step.
+    void set_position(std::uint32_t id, Vec2 p);
+    // Held degrees of freedom (Fixity bits) of a disk; the next step's
+    // rebuild picks the integrator that holds them.
+    void set_fixity(std::uint32_t id, std::uint32_t fixity);
     // Velocities change no geometry: no rebuild.
     void set_velocity(std::uint32_t id, Vec2 v);
     void set_omega(std::uint32_t id, double w);
@@ -160,15 +177,24 @@ public:
     void set_clump_velocity(std::uint32_t id, Vec2 v, double omega);
     std::size_t wall_index(std::uint32_t id) const;
     const std::vector<Wall>& walls() const { return walls_; }
-    Wall& wall(std::uint32_t id);                    // velocity and omega may be set
+    const Wall& wall(std::uint32_t id) const;
+    // A wall's velocity, angular velocity and pivot (those given change).
+    // They enter the contacts once the wall has moved with them (Wall::moved_velocity).
+    void set_wall_motion(std::uint32_t id, const WallMotion& motion);
     const MaterialTable& materials() const { return materials_; }
     const SceneSettings& settings() const { return settings_; }
     // Multiply every disk's and clump's size by `factor`, with mass and inertia
     // to match (radius expansion; clumps grow about their centroids). Contact
     // state is kept.
     void scale_radii(double factor);
-    // Replace material `index` (e.g. switch friction off to relax a sample).
+    // Replace material `index` (e.g. switch friction off to relax a sample):
+    // masses follow the density (refresh_mass_properties); with the automatic
+    // step, the next step re-chooses it (a rebuild), since every property of
+    // a material enters the stability bound.
     void set_material(std::uint32_t index, const Material& m);
+    // Masses and inertias of every body from its size and its material's
+    // density; positions and the pair list stay as they are.
+    void refresh_mass_properties();
     // With energy tracking on, the jump of the gravity potential is booked as
     // boundary work (the work of whoever changes gravity), so the ledger stays closed.
     void set_gravity(Vec2 g);

@@ -54,15 +54,9 @@ void push_handle(lua_State* L, int scene_index, const char* type, std::uint32_t 
 namespace {
 
 // The disk a handle names, or a Lua error if it was removed.
-DiskKin& disk(lua_State* L, const char* where) {
+const DiskKin& disk_view(lua_State* L, const char* where, const Scene** scene = nullptr, std::size_t* row = nullptr) {
     Handle& h = check_handle(L, 1, kDiskType, where);
-    Scene& s = h.session->scene;
-    return s.disks_mutable().kin[s.disk_row(h.id)];
-}
-
-const DiskKin& disk_view(lua_State* L, const char* where, Scene** scene = nullptr, std::size_t* row = nullptr) {
-    Handle& h = check_handle(L, 1, kDiskType, where);
-    Scene& s = h.session->scene;
+    const Scene& s = h.session->scene;
     const std::size_t r = s.disk_row(h.id);
     if (scene) *scene = &s;
     if (row) *row = r;
@@ -104,7 +98,7 @@ int disk_mass(lua_State* L) {
 }
 
 int disk_angle(lua_State* L) {
-    Scene* s = nullptr;
+    const Scene* s = nullptr;
     std::size_t row = 0;
     disk_view(L, "disk:angle", &s, &row);
     lua_pushnumber(L, s->disks().angle[row]);
@@ -135,16 +129,16 @@ int disk_set_omega(lua_State* L) {
 int disk_set_position(lua_State* L) {
     const double x = finite_arg(L, 2, "disk:set_position", "x");
     const double y = finite_arg(L, 3, "disk:set_position", "y");
-    DiskKin& d = disk(L, "disk:set_position");
-    d.x = x;
-    d.y = y;
+    Handle& h = check_handle(L, 1, kDiskType, "disk:set_position");
+    h.session->scene.set_position(h.id, {x, y});
     return 0;
 }
 
 // disk:fix{x = true, y = false, rotation = true}: hold those degrees of freedom.
 int disk_fix(lua_State* L) {
     const std::uint32_t f = read_fixity(L, 2, "disk:fix");
-    disk(L, "disk:fix").fixity = f;
+    Handle& h = check_handle(L, 1, kDiskType, "disk:fix");
+    h.session->scene.set_fixity(h.id, f);
     return 0;
 }
 
@@ -178,7 +172,7 @@ int disk_tostring(lua_State* L) {
     return 1;
 }
 
-Wall& wall(lua_State* L, const char* where) {
+const Wall& wall(lua_State* L, const char* where) {
     Handle& h = check_handle(L, 1, kWallType, where);
     return h.session->scene.wall(h.id);
 }
@@ -217,20 +211,21 @@ int wall_velocity(lua_State* L) {
 int wall_set_velocity(lua_State* L) {
     const double vx = finite_arg(L, 2, "wall:set_velocity", "vx");
     const double vy = finite_arg(L, 3, "wall:set_velocity", "vy");
-    wall(L, "wall:set_velocity").velocity = {vx, vy};
+    Handle& h = check_handle(L, 1, kWallType, "wall:set_velocity");
+    WallMotion m;
+    m.velocity = Vec2{vx, vy};
+    h.session->scene.set_wall_motion(h.id, m);
     return 0;
 }
 
 // wall:set_omega(w [, {px, py}]): angular velocity about the pivot (moved if given).
 int wall_set_omega(lua_State* L) {
     const double w = finite_arg(L, 2, "wall:set_omega", "omega");
-    // The pivot first: to_vec2 may run Lua (an __index) that adds walls and so
-    // moves the Wall a reference taken before would point at.
-    const bool has_pivot = !lua_isnoneornil(L, 3);
-    const Vec2 pivot = has_pivot ? to_vec2(L, 3, "wall:set_omega: pivot") : Vec2{};
-    Wall& target = wall(L, "wall:set_omega");
-    if (has_pivot) target.pivot = pivot;
-    target.omega = w;
+    WallMotion m;
+    m.omega = w;
+    if (!lua_isnoneornil(L, 3)) m.pivot = to_vec2(L, 3, "wall:set_omega: pivot");
+    Handle& h = check_handle(L, 1, kWallType, "wall:set_omega");
+    h.session->scene.set_wall_motion(h.id, m);
     return 0;
 }
 
@@ -347,7 +342,7 @@ int template_properties(lua_State* L) {
     return 1;
 }
 
-Servo& servo(lua_State* L, const char* where) {
+const Servo& servo(lua_State* L, const char* where) {
     Handle& h = check_handle(L, 1, kServoType, where);
     return h.session->scene.servo(h.id);
 }
@@ -365,9 +360,7 @@ int servo_target(lua_State* L) {
 int servo_set_stress(lua_State* L) {
     const double v = finite_arg(L, 2, "servo:set_stress", "stress");
     Handle& h = check_handle(L, 1, kServoType, "servo:set_stress");
-    ServoChange c;
-    c.target = v;
-    h.session->scene.change_servo(h.id, c);
+    h.session->scene.set_servo_target(h.id, v);
     return 0;
 }
 
@@ -444,9 +437,7 @@ int servo_converged(lua_State* L) {
 int servo_enable(lua_State* L) {
     luaL_checktype(L, 2, LUA_TBOOLEAN);
     Handle& h = check_handle(L, 1, kServoType, "servo:enable");
-    ServoChange c;
-    c.enabled = lua_toboolean(L, 2) != 0;
-    h.session->scene.change_servo(h.id, c);
+    h.session->scene.enable_servo(h.id, lua_toboolean(L, 2) != 0);
     return 0;
 }
 

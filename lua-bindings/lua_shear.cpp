@@ -102,7 +102,7 @@ int scene_region_stress(lua_State* L) {
     return push_stress(L, contact_stress(s.scene, region_arg(L, 2, "scene:region_stress")));
 }
 
-ShearCell& cell(lua_State* L, const char* where) {
+const ShearCell& cell(lua_State* L, const char* where) {
     Handle& h = check_handle(L, 1, kShearCellType, where);
     return h.session->scene.shear_cell(h.id);
 }
@@ -128,23 +128,24 @@ int cell_omega(lua_State* L) {
 }
 int cell_set_omega(lua_State* L) {
     const double w = luaL_checknumber(L, 2);
-    require(std::isfinite(w), "cell:set_omega", "omega", "finite", w);
-    cell(L, "cell:set_omega").def.omega = w;
+    Handle& h = check_handle(L, 1, kShearCellType, "cell:set_omega");
+    h.session->scene.set_shear_rate(h.id, w);
     return 0;
 }
 // cell:restart{omega =, ramp_time = 0}: w and its ramp from now, running.
 int cell_restart(lua_State* L) {
-    ShearCell& c = cell(L, "cell:restart");
+    Handle& h = check_handle(L, 1, kShearCellType, "cell:restart");
     Options o(L, 2, "cell:restart");
     const double w = o.number("omega"), ramp = o.number("ramp_time", 0.0);
     o.done();
-    restart_shear_cell(c, w, ramp);
+    h.session->scene.restart_shear_cell(h.id, w, ramp);
     return 0;
 }
 // cell:hold(true) stops the shear (gamma stays); hold(false) resumes it.
 int cell_hold(lua_State* L) {
     luaL_checktype(L, 2, LUA_TBOOLEAN);
-    cell(L, "cell:hold").running = !lua_toboolean(L, 2);
+    Handle& h = check_handle(L, 1, kShearCellType, "cell:hold");
+    h.session->scene.hold_shear_cell(h.id, lua_toboolean(L, 2) != 0);
     return 0;
 }
 int cell_geometry(lua_State* L) {

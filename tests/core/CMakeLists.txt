@@ -14,6 +14,7 @@ add_executable(test_core
   test_energy.cpp
   test_fill.cpp
   test_hard_cases.cpp
+  test_intent.cpp
   test_invariance.cpp
   test_momentum.cpp
   test_rolling.cpp

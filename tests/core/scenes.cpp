@@ -82,9 +82,10 @@ Scene gas_box(const SceneSettings& settings, const Material& disk, const Materia
     f.count = count, f.rmin = rmin, f.rmax = rmax, f.seed = seed, f.material = 0;
     fill_disks(s, f);
     Random rng(seed + 1);
-    for (DiskKin& k : s.disks_mutable().kin) {
-        k.vx = speed * rng.uniform(-1.0, 1.0);
-        k.vy = speed * rng.uniform(-1.0, 1.0);
+    for (std::size_t row = 0; row < s.disks().size(); ++row) {
+        const double vx = speed * rng.uniform(-1.0, 1.0);
+        const double vy = speed * rng.uniform(-1.0, 1.0);
+        s.set_velocity(s.disks().id[row], {vx, vy});
     }
     return s;
 }
@@ -161,7 +162,12 @@ std::vector<Vec2> reference_normal_loads(const Scene& scene, const std::vector<R
 
 std::vector<Vec2> engine_loads(const Scene& scene, std::vector<Vec2>* wall_forces) {
     Scene probe = scene;
-    for (DiskKin& k : probe.disks_mutable().kin) k.vx = k.vy = k.w = 0.0;
+    for (std::size_t row = 0; row < probe.disks().size(); ++row) {
+        if (probe.disks().clump[row] != kNoClump) continue;
+        probe.set_velocity(probe.disks().id[row], {0.0, 0.0});
+        probe.set_omega(probe.disks().id[row], 0.0);
+    }
+    for (std::uint32_t id : probe.clumps().id) probe.set_clump_velocity(id, {0.0, 0.0}, 0.0);
     probe.step(1);
     if (wall_forces) {
         wall_forces->clear();

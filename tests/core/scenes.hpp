@@ -55,6 +55,16 @@ Scene build_scene(const SceneSettings& settings, const std::vector<Material>& ma
 
 // The state of the disk with stable id `id` (rows are permuted by the engine).
 inline const DiskKin& body(const Scene& s, std::uint32_t id) { return s.disks().kin[s.disk_row(id)]; }
+// The disk in `row` moved by `shift` (through the scene's intent method).
+inline void shift_row(Scene& s, std::size_t row, Vec2 shift) {
+    const DiskKin& k = s.disks().kin[row];
+    s.set_position(s.disks().id[row], {k.x + shift.x, k.y + shift.y});
+}
+inline WallMotion wall_velocity(Vec2 v) {
+    WallMotion m;
+    m.velocity = v;
+    return m;
+}
 
 // A "gas": `count` disks with radii uniform in [0.8, 1] mm placed by
 // fill_disks at packing fraction ~0.4 in a square box of four walls (ids 0-3:

@@ -17,8 +17,8 @@ Scene busy_scene(double perturbation, int chunk = 3000) {
     Material disk;
     disk.damping_ratio = 0.1;
     Scene s = gas_box(set, disk, Material{}, 200, 1.0, 21);
-    s.disks_mutable().kin[s.disk_row(7)].x += perturbation;
-    s.wall(3).velocity = {0.0, -0.2};
+    shift_row(s, s.disk_row(7), {perturbation, 0.0});
+    s.set_wall_motion(3, wall_velocity({0.0, -0.2}));
     for (int n = 0; n < 3000; n += chunk) s.step(static_cast<std::uint64_t>(chunk));
     return s;
 }

@@ -182,7 +182,7 @@ TEST(Energy, BalanceClosesWithMovingWallFrictionAndViscousDamping) {
     Scene s = gas_box(set, disk, Material{}, 300, 1.0, 14);
     s.step(5000);
     // The top wall (id 3) moves down, compressing the gas.
-    s.wall(3).velocity = {0.0, -0.3};
+    s.set_wall_motion(3, wall_velocity({0.0, -0.3}));
     s.step(150000);
     const EnergyLedger& e = s.energy();
     print_ledger(e);
@@ -219,7 +219,7 @@ TEST(Energy, BalanceClosesAtAutomaticStepForCompressedPacking) {
     // One disk driven through the packing at a held velocity: boundary work.
     Scene s = lattice_packing(true);
     s.step(1);
-    s.wall(3).velocity = {0.0, -0.05};   // the top wall compresses the packing
+    s.set_wall_motion(3, wall_velocity({0.0, -0.05}));   // the top wall compresses the packing
     s.step(20000);
     const EnergyLedger& e = s.energy();
     print_ledger(e);
@@ -263,15 +263,15 @@ double settled_imbalance(const Scene& s) {
 TEST(Energy, BalanceClosesThroughAStopAndStartOfAWall) {
     Scene s = lattice_packing(false);
     s.step(1);
-    s.wall(3).velocity = {0.0, -0.05};   // the top wall compresses the packing
+    s.set_wall_motion(3, wall_velocity({0.0, -0.05}));   // the top wall compresses the packing
     s.step(5000);
-    s.wall(3).velocity = {0.0, 0.0};
+    s.set_wall_motion(3, wall_velocity({0.0, 0.0}));
     ASSERT_GT(s.contact_count(), 400u);
     const char* names[] = {"floor slides", "floor stopped", "floor started again"};
     const Vec2 velocities[] = {{0.05, 0.0}, {0.0, 0.0}, {0.05, 0.0}};
     for (int phase = 0; phase < 3; ++phase) {
         const double dissipated0 = s.energy().dissipated(), imbalance0 = settled_imbalance(s);
-        s.wall(2).velocity = velocities[phase];
+        s.set_wall_motion(2, wall_velocity(velocities[phase]));
         s.step(4000);
         const double dissipated = s.energy().dissipated() - dissipated0;
         const double imbalance = settled_imbalance(s) - imbalance0;

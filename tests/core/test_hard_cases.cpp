@@ -349,7 +349,7 @@ void soft_walls(double ratio, const char* label) {
     s.step(1);
     const double e0 = s.energy().initial_stored;
     Watch w;
-    s.wall(walls.top).velocity = {0.0, -0.1};
+    s.set_wall_motion(walls.top, wall_velocity({0.0, -0.1}));
     std::uint64_t stop_step = 0;
     while (s.steps() < 400000) {
         s.step(50);
@@ -358,7 +358,7 @@ void soft_walls(double ratio, const char* label) {
         if (wall_normal_force(s.wall(walls.bottom)) >= target) break;
     }
     stop_step = s.steps();
-    s.wall(walls.top).velocity = {0.0, 0.0};
+    s.set_wall_motion(walls.top, wall_velocity({0.0, 0.0}));
     for (int c = 0; c < 400 && w.non_finite + w.outside == 0; ++c) {
         s.step(100);
         w.sample(s, box, e0 + s.energy().supplied());
@@ -583,7 +583,7 @@ double static_overlap(const OnWalls& o) { return o.mass * kG / o.k; }
 // The disk's centre above the end point (0, 0) of the one wall [(-0.02, 0), (0, 0)].
 TEST(HardCase, DiskAtWallEndPointCarriesItsWeight) {
     OnWalls o = disk_on_walls({{Vec2{-0.02, 0.0}, Vec2{0.0, 0.0}}}, {0.0, kDiskR}, {0.0, -kG}, 0.7);
-    o.scene.disks_mutable().kin[0].y -= static_overlap(o);
+    shift_row(o.scene, 0, {0.0, -static_overlap(o)});
     const Watch w = settle_on_walls(o, 3000, "5 disk at a wall's end point");
     expect_clean(w, "end point");
     EXPECT_LE(w.stored_ratio, 1.0 + 1e-12);
@@ -597,7 +597,7 @@ TEST(HardCase, DiskAtWallEndPointCarriesItsWeight) {
 TEST(HardCase, DiskAtJointOfCollinearWallsCarriesItsWeightOnce) {
     OnWalls o = disk_on_walls({{Vec2{-0.02, 0.0}, Vec2{0.0, 0.0}}, {Vec2{0.0, 0.0}, Vec2{0.02, 0.0}}},
                               {0.0, kDiskR}, {0.0, -kG}, 0.7);
-    o.scene.disks_mutable().kin[0].y -= static_overlap(o);
+    shift_row(o.scene, 0, {0.0, -static_overlap(o)});
     const Watch w = settle_on_walls(o, 3000, "5 disk at the joint of two collinear walls");
     expect_clean(w, "collinear joint");
     EXPECT_LE(w.stored_ratio, 1.0 + 1e-12);
@@ -610,7 +610,7 @@ TEST(HardCase, DiskAtJointOfCollinearWallsCarriesItsWeightOnce) {
 TEST(HardCase, DiskOnConvexCornerOfTwoWallsCarriesItsWeightOnce) {
     OnWalls o = disk_on_walls({{Vec2{-0.02, 0.0}, Vec2{0.0, 0.0}}, {Vec2{0.0, 0.0}, Vec2{0.0, -0.02}}},
                               {0.0, kDiskR}, {0.0, -kG}, 0.7);
-    o.scene.disks_mutable().kin[0].y -= static_overlap(o);
+    shift_row(o.scene, 0, {0.0, -static_overlap(o)});
     const Watch w = settle_on_walls(o, 3000, "5 disk on the convex corner of an L");
     expect_clean(w, "convex corner");
     EXPECT_LE(w.stored_ratio, 1.0 + 1e-12);
@@ -626,8 +626,7 @@ TEST(HardCase, DiskInConcaveCornerOfTwoWallsLeansOnBoth) {
     OnWalls o = disk_on_walls({{Vec2{0.02, 0.0}, Vec2{0.0, 0.0}}, {Vec2{0.0, 0.0}, Vec2{0.0, 0.02}}},
                               {kDiskR, kDiskR}, {-gc, -gc}, 0.7, 0.0);
     const double share = o.mass * gc / o.k;
-    o.scene.disks_mutable().kin[0].x -= share;
-    o.scene.disks_mutable().kin[0].y -= share;
+    shift_row(o.scene, 0, {-share, -share});
     const Watch w = settle_on_walls(o, 3000, "5 disk in the concave corner of an L");
     expect_clean(w, "concave corner");
     EXPECT_LE(w.stored_ratio, 1.0 + 1e-12);
@@ -646,7 +645,7 @@ TEST(HardCase, DiskSlidingAcrossJointOfCollinearWallsFeelsAFlatFloor) {
     const auto t0 = std::chrono::steady_clock::now();
     OnWalls o = disk_on_walls({{Vec2{-0.02, 0.0}, Vec2{0.0, 0.0}}, {Vec2{0.0, 0.0}, Vec2{0.02, 0.0}}},
                               {-2e-3, kDiskR}, {0.0, -kG}, 0.0, 0.0, {0.1, 0.0});
-    o.scene.disks_mutable().kin[0].y -= static_overlap(o);
+    shift_row(o.scene, 0, {0.0, -static_overlap(o)});
     o.scene.step(1);
     Watch w;
     const double e0 = o.scene.energy().initial_stored, weight = o.mass * kG;

@@ -51,8 +51,8 @@ TEST(ShearCell, CornersFollowTheAnalyticPathAndTheCellStaysClosed) {
     const double W = 0.12, H = 0.12, ext = 0.25 * W;
     Cell c = make_cell(set, W, H, ext);
     const double vt = -2e-3, vb = 0.5e-3;   // top down, bottom up [m/s]: the mid-height moves
-    c.scene.wall(c.top).velocity = {0, vt};
-    c.scene.wall(c.bottom).velocity = {0, vb};
+    c.scene.set_wall_motion(c.top, wall_velocity({0, vt}));
+    c.scene.set_wall_motion(c.bottom, wall_velocity({0, vb}));
     const double w = 1.0, t_ramp = 0.02;   // [1/s], [s]
     ShearCellDef def;
     def.bottom = c.bottom, def.right = c.right, def.top = c.top, def.left = c.left;
@@ -124,18 +124,18 @@ TEST(ShearCell, RestartGoesOnFromTheHeldLean) {
     c.scene.step(400);
     const double phase0 = -0.05 * 400 * set.dt;
     EXPECT_NEAR(c.scene.shear_cell(k).phase, phase0, 1e-15);
-    c.scene.shear_cell(k).running = false;   // held: the lean stays
+    c.scene.hold_shear_cell(k, true);   // held: the lean stays
     c.scene.step(100);
     EXPECT_NEAR(c.scene.shear_cell(k).phase, phase0, 1e-15);
     const double w = 2.0, t_ramp = 0.01;
-    restart_shear_cell(c.scene.shear_cell(k), w, t_ramp);
+    c.scene.restart_shear_cell(k, w, t_ramp);
     EXPECT_EQ(c.scene.shear_cell(k).elapsed, 0.0);
     c.scene.step(500);   // half the ramp
     const double t = 500 * set.dt, g = std::sin(phase0 + 0.5 * w * t * t / t_ramp);
     EXPECT_NEAR(c.scene.shear_cell(k).gamma(), g, 1e-12);
     EXPECT_NEAR(shear_cell_geometry(c.scene.shear_cell(k), c.scene.walls()).gamma, g, 1e-9);
-    EXPECT_THROW(restart_shear_cell(c.scene.shear_cell(k), NAN, 0.0), InputError);
-    EXPECT_THROW(restart_shear_cell(c.scene.shear_cell(k), 1.0, -1.0), InputError);
+    EXPECT_THROW(c.scene.restart_shear_cell(k, NAN, 0.0), InputError);
+    EXPECT_THROW(c.scene.restart_shear_cell(k, 1.0, -1.0), InputError);
 }
 
 // The boundary velocity gradient: L_xy = (v_top - v_bottom)_x / H, L_yy the
@@ -147,7 +147,7 @@ TEST(ShearCell, BoundaryVelocityGradientIsTheCellsRate) {
     const double W = 0.1, H = 0.1;
     Cell c = make_cell(set, W, H, 0.03);
     const double vt = -1e-3;
-    c.scene.wall(c.top).velocity = {0, vt};
+    c.scene.set_wall_motion(c.top, wall_velocity({0, vt}));
     ShearCellDef def;
     def.bottom = c.bottom, def.right = c.right, def.top = c.top, def.left = c.left;
     def.omega = 2.0;
@@ -193,7 +193,7 @@ TEST(ShearCell, WallFrictionOnATranslatingWall) {
     s.step(20000);   // settle the normal force (damped)
     const double ks = series_k(m.ks, m.ks);
     const double v = 1e-3;   // [m/s]
-    s.wall(wall).velocity = {v, 0};
+    s.set_wall_motion(wall, wall_velocity({v, 0}));
     const std::uint64_t n = 5000;   // u = 1 um; slip at mu F / ks = 4 um
     s.step(n);
     const double u = double(n) * set.dt * v;
@@ -235,8 +235,10 @@ TEST(ShearCell, WallShearOnATurningSlidingWall) {
     // Turning by 1e-5 rad over the test: the contact's normal tilts by that much.
     const std::uint64_t n = 5000;
     const double omega = 1e-5 / (double(n) * set.dt);
-    s.wall(wall).velocity = {0, v};
-    s.wall(wall).omega = omega;
+    WallMotion motion;
+    motion.velocity = Vec2{0, v};
+    motion.omega = omega;
+    s.set_wall_motion(wall, motion);
     s.step(n);
     const Wall& w = s.walls()[s.wall_index(wall)];
     const double t = double(n) * set.dt, u = v * t;

@@ -42,7 +42,7 @@ Scene pour(unsigned threads) {
     disk.damping_ratio = 0.1;
     disk.rolling_friction = 0.1;
     Scene s = gas_box(set, disk, Material{}, 200, 1.0, 21);
-    s.wall(3).velocity = {0.0, -0.2};
+    s.set_wall_motion(3, wall_velocity({0.0, -0.2}));
     return s;
 }
 

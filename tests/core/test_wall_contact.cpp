@@ -77,7 +77,7 @@ TEST(WallContact, SlidingWithRotationHeldDeceleratesAtMuG) {
     set.gravity = {0.0, -kG};
     FloorScene f = floor_scene(set, frictional(mu), frictional(mu), 0.0, v0, kFixRotation);
     // Start at the static overlap so that the normal force is m g from the first step.
-    f.scene.disks_mutable().kin[0].y = kR - f.mass * kG / f.kn;
+    f.scene.set_position(f.scene.disks().id[0], {f.scene.disks().kin[0].x, kR - f.mass * kG / f.kn});
     const double t_stop = v0 / (mu * kG);
     double t1 = -1, v1 = 0, t2 = -1, v2 = 0;
     while (f.scene.time() < 1.2 * t_stop) {
@@ -105,7 +105,7 @@ TEST(WallContact, SlidingCylinderEndsRollingAtTwoThirdsSpeed) {
     SceneSettings set;
     set.gravity = {0.0, -kG};
     FloorScene f = floor_scene(set, frictional(mu), frictional(mu), 0.0, v0);
-    f.scene.disks_mutable().kin[0].y = kR - f.mass * kG / f.kn;
+    f.scene.set_position(f.scene.disks().id[0], {f.scene.disks().kin[0].x, kR - f.mass * kG / f.kn});
     // Slip ends at t = v0 / (3 mu g) for I = m r^2 / 2; run three times that, then
     // average over the last stretch to filter the stick oscillation of the shear spring.
     const double t_roll = v0 / (3 * mu * kG);
