@@ -35,12 +35,25 @@ if(GRAINLAB_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Layers, each on those before it: core <- io <- runner <- lua-bindings. A
+# layer's include root (in the build tree) holds only a link to its own
+# folder, and it links the layers it includes: an upward include (the core
+# including io/..., io including runner/...) is "no such file", refused by the
+# build, not only by convention.
+function(grainlab_layer_include target folder)
+  set(root "${PROJECT_BINARY_DIR}/layers/${folder}")
+  file(MAKE_DIRECTORY "${root}")
+  file(CREATE_LINK "${PROJECT_SOURCE_DIR}/${folder}" "${root}/${folder}" SYMBOLIC)
+  target_include_directories(${target} PUBLIC "$<BUILD_INTERFACE:${root}>")
+endfunction()
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(runner)
 add_subdirectory(lua-bindings)
 # Namespaced names, for a project that adds grainlab as a subdirectory.
 add_library(grainlab::core ALIAS grainlab_core)
 add_library(grainlab::io ALIAS grainlab_io)
+add_library(grainlab::runner ALIAS grainlab_runner)
 add_library(grainlab::lua ALIAS grainlab_lua)
 
 if(GRAINLAB_TESTS)

@@ -3,6 +3,8 @@ find_package(benchmark REQUIRED)
 # Scenes shared by the benchmarks (and usable by tests).
 add_library(grainlab_bench_scenes STATIC dense_packing.cpp)
 target_link_libraries(grainlab_bench_scenes PUBLIC grainlab_core PRIVATE grainlab_warnings)
+# The benchmarks sit above every layer: "bench/dense_packing.hpp" from the root.
+target_include_directories(grainlab_bench_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 
 add_executable(bench_step bench_step.cpp)
 target_link_libraries(bench_step PRIVATE grainlab_bench_scenes benchmark::benchmark grainlab_warnings)

@@ -27,5 +27,5 @@ add_library(grainlab_core STATIC
   time_step.cpp
   wall.cpp
 )
-target_include_directories(grainlab_core PUBLIC ${PROJECT_SOURCE_DIR})
+grainlab_layer_include(grainlab_core core)
 target_link_libraries(grainlab_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE grainlab_warnings)

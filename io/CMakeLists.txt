@@ -28,10 +28,11 @@ add_library(grainlab_io STATIC
   sha256.cpp
   checkpoint_file.cpp
 )
-# The repository root, so that users write #include "io/vtk_series.hpp".
-get_filename_component(_grainlab_root "${CMAKE_CURRENT_SOURCE_DIR}" DIRECTORY)
-target_include_directories(grainlab_io PUBLIC "${_grainlab_root}")
+# Users write #include "io/vtk_series.hpp"; io/ sees only its own headers and
+# the core's, whose archive it writes (io/checkpoint_file.hpp), so it links the core.
+grainlab_layer_include(grainlab_io io)
 target_compile_features(grainlab_io PUBLIC cxx_std_17)
+target_link_libraries(grainlab_io PUBLIC grainlab_core)
 # Imported targets put their include directories in as SYSTEM, so VTK's and
 # HDF5's own warnings stay out of ours.
 target_link_libraries(grainlab_io PRIVATE

@@ -1,6 +1,6 @@
 // Plain snapshots of a scene, handed from the runner to the writers.
-// The writers know nothing of the core: whoever owns a Scene fills these
-// (see io/scene_frames.hpp), so io/ depends on no simulation type.
+// The writers know nothing of the Scene: the runner fills these
+// (runner/frames.hpp), so the VTK writer depends on no simulation type.
 #pragma once
 
 #include <cstdint>

@@ -10,12 +10,11 @@ add_library(grainlab_lua STATIC
   lua_shear.cpp
   lua_util.cpp
   observers.cpp
-  progress.cpp
   provenance.cpp
   run_loop.cpp
-  scene_frames.cpp
 )
-target_link_libraries(grainlab_lua PUBLIC grainlab_core grainlab_io PkgConfig::LUA PRIVATE grainlab_warnings)
+grainlab_layer_include(grainlab_lua lua-bindings)
+target_link_libraries(grainlab_lua PUBLIC grainlab_runner grainlab_core grainlab_io PkgConfig::LUA PRIVATE grainlab_warnings)
 # guarded<F> checks every binding's stack balance (lua_util.hpp) in debug and
 # sanitizer builds, or when asked for.
 option(GRAINLAB_STACK_CHECK "Check the Lua stack balance of every binding call" OFF)

@@ -155,7 +155,7 @@ int disk_apply(lua_State* L) {
 
 int disk_remove(lua_State* L) {
     Handle& h = check_handle(L, 1, kDiskType, "disk:remove");
-    if (h.session->running) raise(L, "disk:remove: bodies cannot be removed while the scene runs");
+    if (h.session->runner.running()) raise(L, "disk:remove: bodies cannot be removed while the scene runs");
     h.session->scene.remove_disk(h.id);
     return 0;
 }

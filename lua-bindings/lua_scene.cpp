@@ -15,6 +15,7 @@
 #include "lua-bindings/lua_types.hpp"
 #include "lua-bindings/lua_util.hpp"
 #include "lua-bindings/observers.hpp"
+#include "lua-bindings/provenance.hpp"
 #include "lua-bindings/run_loop.hpp"
 
 namespace grainlab::lua {
@@ -29,13 +30,7 @@ Session::~Session() {
     live.erase(std::remove(live.begin(), live.end(), this), live.end());
     // A destructor must not throw: a writer's late failure (a frame written in
     // the background) is reported here, on stderr.
-    for (auto& o : observers) {
-        try {
-            o->close();
-        } catch (const std::exception& e) {
-            std::fprintf(stderr, "grainlab: closing an output: %s\n", e.what());
-        }
-    }
+    runner.close_all([](const std::exception& e) { std::fprintf(stderr, "grainlab: closing an output: %s\n", e.what()); });
     if (L)
         for (const Callback& c : callbacks) luaL_unref(L, LUA_REGISTRYINDEX, c.ref);
 }
@@ -94,10 +89,10 @@ lua_State* main_thread(lua_State* L) {
 }
 
 // The scene's observers, for a method that adds or closes them: refused from a
-// history column, i.e. while observe_now() walks them (Session::observing).
+// history column, i.e. while the runner walks them (Runner::observing).
 Session& self_outputs(lua_State* L, const char* where) {
     Session& s = check_session(L, 1, where);
-    if (s.observing) raise(L, std::string(where) + ": outputs cannot be added or closed from a history column");
+    if (s.runner.observing()) raise(L, std::string(where) + ": outputs cannot be added or closed from a history column");
     return s;
 }
 
@@ -372,9 +367,9 @@ int scene_autosave(lua_State* L) {
     const std::int64_t every = o.integer("every", 100000);
     o.done();
     require(every > 0, "scene:autosave", "every", "> 0", every);
-    auto obs = std::make_unique<CheckpointObserver>(std::uint64_t(every), file);
+    auto obs = std::make_unique<runner::CheckpointObserver>(std::uint64_t(every), file);
     obs->next = s.scene.steps() + std::uint64_t(every);
-    s.observers.push_back(std::move(obs));
+    s.runner.add(std::move(obs));
     return 0;
 }
 
@@ -565,7 +560,7 @@ int scene_every(lua_State* L) {
 int scene_cancel(lua_State* L) {
     Session& s = self(L, "scene:cancel");
     const lua_Integer token = luaL_checkinteger(L, 2);
-    if (s.running) raise(L, "scene:cancel: callbacks cannot be cancelled while the scene runs");
+    if (s.runner.running()) raise(L, "scene:cancel: callbacks cannot be cancelled while the scene runs");
     for (std::size_t k = 0; k < s.callbacks.size(); ++k) {
         if (lua_Integer(s.callbacks[k].token) != token) continue;
         luaL_unref(L, LUA_REGISTRYINDEX, s.callbacks[k].ref);
@@ -602,24 +597,28 @@ int scene_vtk(lua_State* L) {
     else if (compress != "lz4") raise(L, "scene:vtk: compress must be \"lz4\", \"zlib\" or \"none\", got \"" + compress + "\"");
     // "Never" as a period that cannot overflow the next-step sums.
     const std::uint64_t period = every > 0 ? std::uint64_t(every) : std::uint64_t(1) << 62;
-    auto obs = std::make_unique<VtkObserver>(period, dir, name, compression, main_thread(L), guard.ref);
-    guard.ref = LUA_NOREF;
+    std::function<std::string()> phase;
+    if (guard.ref != LUA_NOREF) {
+        phase = lua_phase(s, guard.ref);   // owns the reference from here
+        guard.ref = LUA_NOREF;
+    }
+    auto obs = std::make_unique<runner::VtkObserver>(period, dir, name, compression, std::move(phase));
     obs->next = s.scene.steps();
-    s.observers.push_back(std::move(obs));
+    s.runner.add(std::move(obs));
     return 0;
 }
 
 // A script column: a function, or {value = function, units = "Pa", description = "..."}.
-// Pushes nothing; fills `column` (its function left on the stack for luaL_ref).
-void script_column(lua_State* L, HistoryColumn& column) {
+// Pushes nothing; fills units and description (its function left on the stack for luaL_ref).
+void script_column(lua_State* L, const std::string& name, std::string& units, std::string& description) {
     if (lua_type(L, -1) == LUA_TFUNCTION) return;
-    const std::string where = "scene:history: column '" + column.name + "'";
+    const std::string where = "scene:history: column '" + name + "'";
     if (lua_type(L, -1) != LUA_TTABLE)
         raise(L, where + " must be a function or a table {value = function, units =, description =}, got " +
                      luaL_typename(L, -1));
     Options o(L, lua_gettop(L), where.c_str());
-    column.units = o.string("units", "");
-    column.description = o.string("description", "");
+    units = o.string("units", "");
+    description = o.string("description", "");
     if (o.push("value") != LUA_TFUNCTION) raise(L, where + ": value must be a function");
     o.done();
     lua_replace(L, -2);   // the function in place of the table
@@ -632,16 +631,9 @@ int scene_history(lua_State* L) {
     const std::string file = o.string("file", "history.h5");
     const std::int64_t every = o.integer("every", 100);
     require(every > 0, "scene:history", "every", "> 0", every);
-    std::vector<HistoryColumn> columns = builtin_columns(s.scene);
-    // References of the Lua columns, released again if anything below raises
-    // (a bad option, an unwritable file); the observer owns them once made.
-    struct Refs {
-        lua_State* L;
-        std::vector<int> refs;
-        ~Refs() {
-            for (int ref : refs) luaL_unref(L, LUA_REGISTRYINDEX, ref);
-        }
-    } refs{L, {}};
+    std::vector<runner::HistoryColumn> columns = runner::builtin_columns(s.scene);
+    // A Lua column owns its registry reference (lua_column): released again
+    // if anything below raises (a bad option, an unwritable file).
     if (o.push("columns") != LUA_TNIL) {
         luaL_checktype(L, -1, LUA_TTABLE);
         // Sorted by name so the column order does not depend on table iteration.
@@ -658,20 +650,18 @@ int scene_history(lua_State* L) {
             for (const auto& c : columns)
                 if (c.name == n) raise(L, "scene:history: column '" + n + "' is built in");
             lua_getfield(L, -1, n.c_str());
-            HistoryColumn column;
-            column.name = n;
-            script_column(L, column);
-            column.lua_ref = luaL_ref(L, LUA_REGISTRYINDEX);
-            columns.push_back(std::move(column));
-            refs.refs.push_back(columns.back().lua_ref);
+            std::string units, description;
+            script_column(L, n, units, description);
+            const int ref = luaL_ref(L, LUA_REGISTRYINDEX);
+            columns.push_back(lua_column(s, n, ref, std::move(units), std::move(description)));
         }
     }
     lua_pop(L, 1);
     o.done();
-    auto obs = std::make_unique<HistoryObserver>(main_thread(L), std::uint64_t(every), file, std::move(columns));
-    refs.refs.clear();
+    auto obs = std::make_unique<runner::HistoryObserver>(std::uint64_t(every), file, std::move(columns),
+                                                         provenance(main_thread(L)));
     obs->next = s.scene.steps();
-    s.observers.push_back(std::move(obs));
+    s.runner.add(std::move(obs));
     return 0;
 }
 
@@ -833,28 +823,24 @@ int scene_profile(lua_State* L) {
 // scene:frame(): a VTK frame of the state now, on every VTK output (once per step).
 int scene_frame(lua_State* L) {
     Session& s = self_outputs(L, "scene:frame");
-    if (s.observing) raise(L, "scene:frame: not from a history column or a phase function");
-    struct Observing {
-        Session& s;
-        ~Observing() { s.observing = false; }
-    } observing{s};
-    s.observing = true;
-    const std::uint64_t now = s.scene.steps();
-    for (auto& o : s.observers) {
-        if (!dynamic_cast<VtkObserver*>(o.get()) || o->last == now) continue;
-        o->observe(L, s);
-        o->last = now;
-    }
+    const Calling calling(s, L);
+    s.runner.observe_these(s.scene, [](const runner::Observer& o) {
+        return dynamic_cast<const runner::VtkObserver*>(&o) != nullptr;
+    });
     return 0;
 }
 
-// scene:close(): flush and close every observer now (also done by the GC).
+// scene:close(): flush and close every observer now (also done by the GC);
+// a failure to close one is raised once all are closed.
 int scene_close(lua_State* L) {
     Session& s = self_outputs(L, "scene:close");
     observe_now(L, s, true);
-    for (auto& o : s.observers) o->close();
-    s.observers.clear();
+    std::string failure;
+    s.runner.close_all([&failure](const std::exception& e) {
+        if (failure.empty()) failure = e.what();
+    });
     s.closed = true;
+    if (!failure.empty()) raise(L, failure);
     return 0;
 }
 

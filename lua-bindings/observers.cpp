@@ -1,175 +1,65 @@
 #include "lua-bindings/observers.hpp"
 
 #include <cmath>
+#include <memory>
 
-#include "core/archive.hpp"
-#include "core/error.hpp"
-#include "io/checkpoint_file.hpp"
-#include "core/measure.hpp"
 #include "lua-bindings/lua_util.hpp"
-#include "lua-bindings/scene_frames.hpp"
 
 namespace grainlab::lua {
 
-void CheckpointObserver::observe(lua_State*, Session& s) { io::write_checkpoint(path_, save_scene(s.scene)); }
+namespace {
 
-VtkObserver::VtkObserver(std::uint64_t every, const std::string& dir, const std::string& name,
-                         io::VtkCompression compression, lua_State* L, int phase_ref)
-    : Observer(every),
-      claim_(dir + "/" + name + ".pvd", "VTK series"),
-      series_(dir, name, compression),
-      L_(L),
-      phase_ref_(phase_ref) {}
-
-VtkObserver::~VtkObserver() {
-    if (L_ && phase_ref_ != LUA_NOREF) luaL_unref(L_, LUA_REGISTRYINDEX, phase_ref_);
-}
-
-void VtkObserver::close() {
-    try {
-        series_.finish();
-    } catch (...) {
-        claim_.release();
-        throw;
+// A registry reference released with the last copy of the function holding it.
+class LuaRef {
+public:
+    LuaRef(lua_State* owner, int ref) : owner_(owner), ref_(ref) {}
+    ~LuaRef() {
+        if (owner_ && ref_ != LUA_NOREF) luaL_unref(owner_, LUA_REGISTRYINDEX, ref_);
     }
-    claim_.release();
+    LuaRef(const LuaRef&) = delete;
+    LuaRef& operator=(const LuaRef&) = delete;
+    void push(lua_State* L) const { lua_rawgeti(L, LUA_REGISTRYINDEX, ref_); }
+
+private:
+    lua_State* owner_;
+    int ref_;
+};
+
+}  // namespace
+
+runner::HistoryColumn lua_column(Session& s, const std::string& name, int ref, std::string units,
+                                 std::string description) {
+    auto fn = std::make_shared<const LuaRef>(s.L, ref);
+    Session* session = &s;
+    auto get = [session, fn, name](const runner::RowContext& row) {
+        lua_State* L = session->lua();
+        fn->push(L);
+        lua_call(L, 0, 1);
+        if (!lua_isnumber(L, -1))
+            raise(L, "history column '" + name + "': the function must return a number, got " + luaL_typename(L, -1));
+        const double v = lua_tonumber(L, -1);
+        lua_pop(L, 1);
+        if (std::isnan(v))
+            raise(L, "history column '" + name + "': the function returned NaN at step " +
+                         std::to_string(row.scene.steps()));
+        return v;
+    };
+    return {name, std::move(get), std::move(units), std::move(description), false};
 }
 
-void VtkObserver::observe(lua_State* L, Session& s) {
-    std::string phase;
-    if (phase_ref_ != LUA_NOREF) {
-        lua_rawgeti(L, LUA_REGISTRYINDEX, phase_ref_);
+std::function<std::string()> lua_phase(Session& s, int ref) {
+    auto fn = std::make_shared<const LuaRef>(s.L, ref);
+    Session* session = &s;
+    return [session, fn]() {
+        lua_State* L = session->lua();
+        fn->push(L);
         lua_call(L, 0, 1);
         if (lua_type(L, -1) != LUA_TSTRING)
             raise(L, std::string("scene:vtk: the phase function must return a string, got ") + luaL_typename(L, -1));
-        phase = lua_tostring(L, -1);
+        std::string phase = lua_tostring(L, -1);
         lua_pop(L, 1);
-    }
-    io::ClumpFrame clumps = clump_frame(s.scene);
-    std::optional<io::ClumpFrame> maybe_clumps;
-    if (clumps.size()) maybe_clumps = std::move(clumps);
-    series_.write(static_cast<std::int64_t>(s.scene.steps()), s.scene.time(), disk_frame(s.scene),
-                  wall_frame(s.scene), contact_frame(s.scene), std::move(maybe_clumps), std::move(phase));
-}
-
-std::vector<HistoryColumn> builtin_columns(const Scene& scene) {
-    using Get = std::function<double(const RowContext&)>;
-    std::vector<HistoryColumn> c;
-    auto add = [&c](std::string name, const char* units, const char* description, Get get) {
-        c.push_back({std::move(name), std::move(get), LUA_NOREF, units, description, false});
+        return phase;
     };
-    add("step", "1", "steps taken since the scene was made", [](const RowContext& r) { return double(r.scene.steps()); });
-    c.back().integer = true;
-    add("time", "s", "simulated time", [](const RowContext& r) { return r.scene.time(); });
-    add("dt", "s", "time step", [](const RowContext& r) { return r.scene.dt(); });
-    add("kinetic", "J", "kinetic energy of the bodies (1 m thick), translation and rotation",
-        [](const RowContext& r) { return kinetic_energy(r.scene); });
-    add("contacts", "1", "contacts (disk-disk and disk-wall) with a positive overlap",
-        [](const RowContext& r) { return double(r.disk_disk + r.disk_wall); });
-    add("coordination", "1", "mean contacts per body: (2 disk-disk + disk-wall) / bodies",
-        [](const RowContext& r) {
-            const std::size_t n = r.scene.body_count();
-            return n ? double(2 * r.disk_disk + r.disk_wall) / double(n) : 0.0;
-        });
-    if (scene.settings().track_energy) {
-        using Field = double EnergyLedger::*;
-        struct Entry {
-            const char* name;
-            Field field;
-            const char* description;
-        };
-        const Entry fields[] = {
-            {"elastic", &EnergyLedger::elastic, "energy stored in the contact springs"},
-            {"gravity_potential", &EnergyLedger::gravity_potential, "potential energy in gravity, from the start"},
-            {"friction", &EnergyLedger::friction, "dissipated by Coulomb slip, cumulative"},
-            {"local_damping", &EnergyLedger::local_damping, "dissipated by local damping, cumulative"},
-            {"viscous_damping", &EnergyLedger::viscous_damping, "dissipated by the contact dashpots, cumulative"},
-            {"rolling", &EnergyLedger::rolling, "dissipated by rolling resistance at its limit, cumulative"},
-            {"wall_work", &EnergyLedger::wall_work, "work done on the bodies by moving walls, cumulative"},
-            {"boundary_work", &EnergyLedger::boundary_work,
-             "work done by held degrees of freedom, applied loads and changes of gravity, cumulative"}};
-        for (const auto& [name, field, description] : fields)
-            add(name, "J", description, [f = field](const RowContext& r) { return r.scene.energy().*f; });
-        add("energy_imbalance", "J", "supplied - stored - dissipated energy: the bookkeeping's error",
-            [](const RowContext& r) { return r.scene.energy().imbalance(); });
-    }
-    for (const Wall& w : scene.walls()) {
-        const std::uint32_t id = w.id;
-        const std::string base = "wall" + std::to_string(id);
-        auto wall = [id](const RowContext& r) -> const Wall& { return r.scene.walls()[r.scene.wall_index(id)]; };
-        const std::string of = " on wall " + std::to_string(id) + " from the bodies";
-        add(base + "_fx", "N", ("x force" + of).c_str(), [wall](const RowContext& r) { return wall(r).force.x; });
-        add(base + "_fy", "N", ("y force" + of).c_str(), [wall](const RowContext& r) { return wall(r).force.y; });
-        add(base + "_moment", "N m", ("moment about the pivot" + of).c_str(),
-            [wall](const RowContext& r) { return wall(r).moment; });
-    }
-    return c;
-}
-
-std::vector<io::HistoryColumnSpec> HistoryObserver::specs(const std::vector<HistoryColumn>& columns) {
-    std::vector<io::HistoryColumnSpec> out;
-    for (const auto& c : columns) out.push_back({c.name, c.units, c.description, c.integer});
-    return out;
-}
-
-HistoryObserver::HistoryObserver(lua_State* L, std::uint64_t every, const std::string& path,
-                                 std::vector<HistoryColumn> columns)
-    : Observer(every),
-      columns_(std::move(columns)),
-      claim_(path, "history file"),
-      provenance_(provenance(L)),
-      file_(path, specs(columns_), provenance_.attributes),
-      L_(L) {}
-
-HistoryObserver::~HistoryObserver() {
-    if (L_)
-        for (const auto& c : columns_)
-            if (c.lua_ref != LUA_NOREF) luaL_unref(L_, LUA_REGISTRYINDEX, c.lua_ref);
-}
-
-void HistoryObserver::close() {
-    try {
-        // The end of the run (a second close() finds the file closed: nothing to add).
-        if (!closed_) {
-            closed_ = true;
-            for (const auto& [name, value] : provenance_.ended()) {
-                if (const double* number = std::get_if<double>(&value))
-                    file_.set_attribute(name, *number);
-                else
-                    file_.set_attribute(name, std::get<std::string>(value));
-            }
-        }
-        file_.close();
-    } catch (...) {
-        claim_.release();
-        throw;
-    }
-    claim_.release();
-}
-
-void HistoryObserver::observe(lua_State* L, Session& s) {
-    const ContactCounts counts = contact_counts(s.scene);
-    const RowContext context{s.scene, counts.disk_disk, counts.disk_wall};
-    row_.clear();
-    for (const HistoryColumn& c : columns_) {
-        if (c.lua_ref == LUA_NOREF) {
-            row_.push_back(c.get(context));
-            continue;
-        }
-        lua_rawgeti(L, LUA_REGISTRYINDEX, c.lua_ref);
-        lua_call(L, 0, 1);
-        if (!lua_isnumber(L, -1))
-            raise(L, "history column '" + c.name + "': the function must return a number, got " +
-                         luaL_typename(L, -1));
-        const double v = lua_tonumber(L, -1);
-        lua_pop(L, 1);
-        // A NaN in a history is found only when it is plotted, far from its cause.
-        if (std::isnan(v))
-            raise(L, "history column '" + c.name + "': the function returned NaN at step " +
-                         std::to_string(s.scene.steps()));
-        row_.push_back(v);
-    }
-    file_.append(row_);
 }
 
 }  // namespace grainlab::lua

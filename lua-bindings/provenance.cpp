@@ -1,6 +1,5 @@
 #include "lua-bindings/provenance.hpp"
 
-#include <ctime>
 #include <filesystem>
 #include <map>
 #include <new>
@@ -41,15 +40,6 @@ RunRecord* find_record(lua_State* L) {
 
 }  // namespace
 
-std::string utc_now() {
-    const std::time_t now = std::time(nullptr);
-    std::tm utc{};
-    gmtime_r(&now, &utc);
-    char text[32];
-    std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
-    return text;
-}
-
 void begin_run_record(lua_State* L, const std::string& script_path) {
     void* memory = lua_newuserdatauv(L, sizeof(RunRecord), 0);
     auto* record = new (memory) RunRecord();
@@ -61,7 +51,7 @@ void begin_run_record(lua_State* L, const std::string& script_path) {
     std::error_code ec;
     const auto absolute = std::filesystem::absolute(script_path, ec);
     record->script = ec ? script_path : absolute.lexically_normal().string();
-    record->started_at = utc_now();
+    record->started_at = runner::utc_now();
     try {
         record->sha256 = io::sha256_file_hex(script_path);
     } catch (const std::exception&) {
@@ -88,8 +78,8 @@ void record_params(lua_State* L, int index) {
     }
 }
 
-Provenance provenance(lua_State* L) {
-    Provenance p;
+runner::Provenance provenance(lua_State* L) {
+    runner::Provenance p;
     p.started = std::chrono::steady_clock::now();
     p.attributes = {{"grainlab_version", std::string(GRAINLAB_VERSION)},
                     {"grainlab_commit", std::string(GRAINLAB_GIT_COMMIT)}};
@@ -101,14 +91,6 @@ Provenance provenance(lua_State* L) {
     for (const auto& [name, value] : record->params) p.attributes.emplace_back("param." + name, value);
     p.attributes.emplace_back("started_at", record->started_at);
     return p;
-}
-
-io::AttributeList Provenance::ended() const {
-    io::AttributeList out = attributes;
-    out.emplace_back("ended_at", utc_now());
-    out.emplace_back("wall_seconds",
-                     std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
-    return out;
 }
 
 }  // namespace grainlab::lua

@@ -7,7 +7,6 @@
 
 #include "core/error.hpp"
 #include "lua-bindings/lua_util.hpp"
-#include "lua-bindings/progress.hpp"
 
 namespace grainlab::lua {
 
@@ -36,32 +35,46 @@ extern "C" void on_signal(int sig) {
     if (lua_State* L = g_lua) lua_sethook(L, interrupt_hook, LUA_MASKCOUNT, 1);
 }
 
-// Keeps batches short enough (~0.2 s) that progress and interrupts are timely.
-std::uint64_t batch_cap(double steps_per_second) {
-    return std::clamp<std::uint64_t>(std::uint64_t(0.2 * steps_per_second), 1, 1000000);
-}
+// The Lua side of a run, as the runner's hooks: the scene's callbacks
+// (scene:every), the `until` condition and the progress function.
+class LuaHooks : public runner::RunHooks {
+public:
+    LuaHooks(lua_State* L, Session& s, const RunRequest& r) : L_(L), s_(s), r_(r) {}
+    std::uint64_t next_event() const override {
+        std::uint64_t next = runner::kNever;
+        for (const auto& c : s_.callbacks) next = std::min(next, c.next);
+        return next;
+    }
+    void after_batch(std::uint64_t now) override {
+        for (std::size_t k = 0; k < s_.callbacks.size(); ++k) {
+            if (now < s_.callbacks[k].next) continue;
+            s_.callbacks[k].next = now + s_.callbacks[k].every;
+            lua_rawgeti(L_, LUA_REGISTRYINDEX, s_.callbacks[k].ref);
+            lua_call(L_, 0, 0);
+        }
+    }
+    bool stop(std::uint64_t) override {
+        lua_rawgeti(L_, LUA_REGISTRYINDEX, r_.until_ref);
+        lua_call(L_, 0, 1);
+        const bool stop = lua_toboolean(L_, -1);
+        lua_pop(L_, 1);
+        return stop;
+    }
+    bool has_progress_note() const override { return r_.progress_ref != LUA_NOREF; }
+    std::string progress_note(double& fraction) override {
+        lua_rawgeti(L_, LUA_REGISTRYINDEX, r_.progress_ref);
+        lua_call(L_, 0, 2);
+        fraction = lua_isnumber(L_, -2) ? lua_tonumber(L_, -2) : -1.0;
+        std::string text = lua_isstring(L_, -1) ? lua_tostring(L_, -1) : "";
+        lua_pop(L_, 2);
+        return text;
+    }
 
-struct RunningFlag {
-    explicit RunningFlag(Session& s) : s_(s) { s_.running = true; }
-    ~RunningFlag() { s_.running = false; }
+private:
+    lua_State* L_;
     Session& s_;
+    const RunRequest& r_;
 };
-
-// A fixed step above the rigorous bound (2 / omega_max, core/time_step.hpp) is
-// allowed, but it usually ends many steps later in "left the domain", far
-// from its cause: said once per value of the step, when it is first used.
-void check_fixed_step(Session& s) {
-    const double dt = s.scene.settings().dt;
-    if (dt <= 0 || dt == s.dt_checked) return;
-    s.dt_checked = dt;
-    const StepBound bound = s.scene.step_bound();
-    if (dt > bound.critical_dt)
-        std::fprintf(stderr,
-                     "grainlab: warning: step %llu: the fixed dt = %g s is %.3g times the rigorous stability "
-                     "bound %g s (body %u limits it); the run may blow up (dt = 0 chooses the step)\n",
-                     static_cast<unsigned long long>(s.scene.steps()), dt, dt / bound.critical_dt,
-                     bound.critical_dt, bound.limiting_body);
-}
 
 }  // namespace
 
@@ -90,7 +103,7 @@ void finish_interrupted(lua_State* L) {
     g_grace = true;
     g_grace_until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
     for (Session* s : live_sessions()) {
-        if (s->observers.empty()) continue;
+        if (s->runner.observers().empty()) continue;
         lua_pushcfunction(L, observe_last);
         lua_pushlightuserdata(L, s);
         const bool observed = lua_pcall(L, 1, 0, 0) == LUA_OK;
@@ -99,14 +112,8 @@ void finish_interrupted(lua_State* L) {
                          static_cast<unsigned long long>(s->scene.steps()), lua_tostring(L, -1));
             lua_pop(L, 1);
         }
-        for (auto& o : s->observers) {
-            try {
-                o->close();
-            } catch (const std::exception& e) {
-                std::fprintf(stderr, "grainlab: closing an output: %s\n", e.what());
-            }
-        }
-        s->observers.clear();
+        s->runner.close_all(
+            [](const std::exception& e) { std::fprintf(stderr, "grainlab: closing an output: %s\n", e.what()); });
         s->closed = true;
         std::fprintf(stderr, "grainlab: scene at step %llu: %s, outputs closed\n",
                      static_cast<unsigned long long>(s->scene.steps()),
@@ -116,81 +123,20 @@ void finish_interrupted(lua_State* L) {
 }
 
 void observe_now(lua_State* L, Session& s, bool force) {
-    // Session::observing: a history column must not change s.observers under this loop.
-    struct Observing {
-        Session& s;
-        bool was;
-        ~Observing() { s.observing = was; }
-    } observing{s, s.observing};
-    s.observing = true;
-    const std::uint64_t now = s.scene.steps();
-    for (auto& o : s.observers) {
-        if ((now >= o->next || force) && o->last != now) {
-            o->observe(L, s);
-            o->last = now;
-        }
-        if (now >= o->next) o->next = now + o->every() - (now - o->next) % o->every();
-    }
+    const Calling calling(s, L);
+    s.runner.observe_now(s.scene, force);
 }
 
 std::uint64_t run(lua_State* L, Session& s, const RunRequest& request) {
-    if (s.running || s.observing) raise(L, "scene:run: the scene is already running (called from a callback?)");
+    if (s.runner.running() || s.runner.observing())
+        raise(L, "scene:run: the scene is already running (called from a callback?)");
     if (s.closed) raise(L, "scene:run: the scene was closed (scene:close() ended its outputs); it cannot step on");
-    RunningFlag flag(s);
-    check_fixed_step(s);
-    Scene& scene = s.scene;
-    const std::uint64_t first = scene.steps();
-    const std::uint64_t end = request.steps ? first + request.steps : ~std::uint64_t{0};
-    std::uint64_t next_check = request.until_ref != LUA_NOREF ? first + request.check_every : end;
-    Progress progress(first, request.steps);
-    double rate = 1000.0;
-    observe_now(L, s, false);
-    while (scene.steps() < end) {
-        std::uint64_t next = std::min(end, next_check);
-        for (const auto& o : s.observers) next = std::min(next, o->next);
-        for (const auto& c : s.callbacks) next = std::min(next, c.next);
-        const std::uint64_t batch = std::min(std::max<std::uint64_t>(next, scene.steps() + 1) - scene.steps(),
-                                             batch_cap(rate));
-        const auto t0 = std::chrono::steady_clock::now();
-        scene.step(batch);
-        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (secs > 0) rate = 0.7 * rate + 0.3 * double(batch) / secs;
-
-        const std::uint64_t now = scene.steps();
-        observe_now(L, s, false);
-        for (std::size_t k = 0; k < s.callbacks.size(); ++k) {
-            if (now < s.callbacks[k].next) continue;
-            s.callbacks[k].next = now + s.callbacks[k].every;
-            lua_rawgeti(L, LUA_REGISTRYINDEX, s.callbacks[k].ref);
-            lua_call(L, 0, 0);
-        }
-        if (request.until_ref != LUA_NOREF && now >= next_check) {
-            next_check = now + request.check_every;
-            lua_rawgeti(L, LUA_REGISTRYINDEX, request.until_ref);
-            lua_call(L, 0, 1);
-            const bool stop = lua_toboolean(L, -1);
-            lua_pop(L, 1);
-            if (stop) break;
-        }
-        if (interrupted()) {
-            // The last observation and the closing are finish_interrupted's, for every scene.
-            progress.finish();
-            throw RunError(message("interrupted by signal ", interrupt_signal(), " at step ", now));
-        }
-        if (request.progress_ref != LUA_NOREF && progress.due()) {
-            lua_rawgeti(L, LUA_REGISTRYINDEX, request.progress_ref);
-            lua_call(L, 0, 2);
-            const double fraction = lua_isnumber(L, -2) ? lua_tonumber(L, -2) : -1.0;
-            const std::string text = lua_isstring(L, -1) ? lua_tostring(L, -1) : "";
-            lua_pop(L, 2);
-            progress.update(now, scene.time(), text, fraction);
-        } else {
-            progress.update(now, scene.time());
-        }
-    }
-    progress.finish();
-    observe_now(L, s, true);
-    return scene.steps() - first;
+    const Calling calling(s, L);
+    LuaHooks hooks(L, s, request);
+    runner::RunRequest steps;
+    steps.steps = request.steps;
+    steps.check_every = request.until_ref != LUA_NOREF ? request.check_every : 0;
+    return s.runner.run(s.scene, steps, hooks);
 }
 
 }  // namespace grainlab::lua

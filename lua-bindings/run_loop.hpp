@@ -1,5 +1,5 @@
-// Running a scene from Lua: batches of core steps between the events that
-// need Lua (callbacks, observers, the stop condition), a progress line, and
+// Running a scene from Lua: the runner's loop (runner/run_loop.hpp) with the
+// Lua callbacks, `until` and progress functions adapted onto its hooks, and
 // a clean stop on SIGINT/SIGTERM.
 #pragma once
 

@@ -1,35 +1,19 @@
-// What a Lua scene object owns: the core Scene, the observers that record it,
-// and the Lua callbacks run between batches of steps. The core never calls
-// into Lua; the run loop (run_loop.hpp) does, between calls of Scene::step.
+// What a Lua scene object owns: the core Scene, the runner with its
+// observers (runner/run_loop.hpp), and the Lua callbacks run between batches
+// of steps. The core never calls into Lua, nor does the runner: the bindings
+// adapt Lua onto the runner (run_loop.hpp: callbacks, `until`, progress;
+// observers.hpp: Lua history columns and VTK phase functions).
 #pragma once
 
 #include <lua.hpp>
 
 #include <cstdint>
-#include <memory>
-#include <string>
 #include <vector>
 
 #include "core/scene.hpp"
+#include "runner/run_loop.hpp"
 
 namespace grainlab::lua {
-
-struct Session;
-
-// Something that looks at the scene every `every` steps (writers, recorders).
-class Observer {
-public:
-    explicit Observer(std::uint64_t every) : every_(every) {}
-    virtual ~Observer() = default;
-    virtual void observe(lua_State* L, Session& s) = 0;
-    virtual void close() {}
-    std::uint64_t every() const { return every_; }
-    std::uint64_t next = 0;                      // step of the next observation
-    std::uint64_t last = ~std::uint64_t{0};      // step of the last one
-
-private:
-    std::uint64_t every_;
-};
 
 struct Callback {
     std::uint64_t every;
@@ -47,20 +31,34 @@ struct Session {
     explicit Session(Scene&& restored) : scene(std::move(restored)) {}
     ~Session();
     Scene scene;
+    // Its observers; running() inside a run or a callback (stepping again is
+    // refused), observing() inside an observation, whose history columns are
+    // Lua functions (adding, closing or re-running observers from there would
+    // change the list the runner walks).
+    runner::Runner runner;
     std::vector<Callback> callbacks;
     // Tokens count up per scene: a registry reference, which Lua recycles,
     // let a stale token cancel a newer callback.
     std::uint64_t next_token = 1;
-    std::vector<std::unique_ptr<Observer>> observers;
-    bool running = false;     // inside run() or a callback: stepping again is refused
-    // Inside observe_now(), whose history columns are Lua functions: adding,
-    // closing or re-running observers from there would change the vector the
-    // loop walks (or destroy the observer being called), so it is refused.
-    bool observing = false;
     // After scene:close() the outputs are gone: stepping on would record nothing.
     bool closed = false;
-    double dt_checked = 0.0;   // the fixed step last compared with the stability bound
-    lua_State* L = nullptr;
+    lua_State* L = nullptr;         // the main thread: owner of the registry references
+    lua_State* calling = nullptr;   // the thread of the binding running the runner now
+    // Where Lua code of an observer (a column, a phase function) runs.
+    lua_State* lua() const { return calling ? calling : L; }
+};
+
+// Sets Session::calling for a binding's call into the runner.
+class Calling {
+public:
+    Calling(Session& s, lua_State* L) : s_(s), was_(s.calling) { s_.calling = L; }
+    ~Calling() { s_.calling = was_; }
+    Calling(const Calling&) = delete;
+    Calling& operator=(const Calling&) = delete;
+
+private:
+    Session& s_;
+    lua_State* was_;
 };
 
 }  // namespace grainlab::lua

@@ -1,6 +1,6 @@
-#include "lua-bindings/scene_frames.hpp"
+#include "runner/frames.hpp"
 
-namespace grainlab::lua {
+namespace grainlab::runner {
 
 io::DiskFrame disk_frame(const Scene& scene) {
     const DiskStore& d = scene.disks();
@@ -72,4 +72,4 @@ io::ContactFrame contact_frame(const Scene& scene) {
     return f;
 }
 
-}  // namespace grainlab::lua
+}  // namespace grainlab::runner

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <string>
 
-namespace grainlab::lua {
+namespace grainlab::runner {
 
 class Progress {
 public:
@@ -25,4 +25,4 @@ private:
     bool tty_, shown_ = false;
 };
 
-}  // namespace grainlab::lua
+}  // namespace grainlab::runner

@@ -1,10 +1,10 @@
-#include "lua-bindings/progress.hpp"
+#include "runner/progress.hpp"
 
 #include <unistd.h>
 
 #include <cstdio>
 
-namespace grainlab::lua {
+namespace grainlab::runner {
 
 namespace {
 constexpr double kQuietSeconds = 3.0;     // no line for shorter runs
@@ -46,4 +46,4 @@ void Progress::finish() {
     shown_ = false;
 }
 
-}  // namespace grainlab::lua
+}  // namespace grainlab::runner
