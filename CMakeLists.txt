@@ -15,6 +15,7 @@ endif()
 # the executable alone and needs neither GoogleTest nor Google Benchmark.
 option(GRAINLAB_DEVELOPER "Developer mode: tests, benchmarks, -Werror" OFF)
 option(GRAINLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GRAINLAB_TSAN "Build with ThreadSanitizer" OFF)
 option(GRAINLAB_NATIVE "Tune for the building machine (-march=native)" ON)
 option(GRAINLAB_WERROR "Treat warnings as errors" ${GRAINLAB_DEVELOPER})
 option(GRAINLAB_TESTS "Build the tests" ${GRAINLAB_DEVELOPER})
@@ -27,12 +28,21 @@ target_compile_options(grainlab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsh
 # Nothing reads errno after a math call; without this every sqrt in a contact
 # kernel carries a branch to the library call that would set it.
 add_compile_options(-fno-math-errno)
-if(GRAINLAB_NATIVE AND NOT GRAINLAB_SANITIZE)
+# The sanitizers keep -march=native when it is on, so that they check the
+# code Release runs (the AVX-512 integrator on a CPU that has it).
+if(GRAINLAB_NATIVE)
   add_compile_options(-march=native)
+endif()
+if(GRAINLAB_SANITIZE AND GRAINLAB_TSAN)
+  message(FATAL_ERROR "GRAINLAB_SANITIZE (ASan+UBSan) and GRAINLAB_TSAN cannot be combined")
 endif()
 if(GRAINLAB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(GRAINLAB_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 # Layers, each on those before it: core <- io <- runner <- lua-bindings. A

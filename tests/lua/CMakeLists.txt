@@ -43,10 +43,10 @@ expect(guard_domain guard_domain.lua "" fail "step [0-9]+: body [0-9]+ left the 
 add_test(NAME lua_output_faults COMMAND grainlab ${lua_dir}/output_faults.lua WORKING_DIRECTORY ${lua_dir})
 # The reference hash depends on whether the target has fused multiply-add
 # (the compiler then contracts a*b+c): -march=native on an FMA CPU, or not
-# (baseline x86-64, as the sanitizer build). Each class has its recorded hash.
+# (baseline x86-64, as tools/test.sh portable). Each class has its recorded hash.
 include(CheckCXXSourceCompiles)
 unset(grainlab_target_has_fma CACHE)   # the flags may differ from the last configure
-if(GRAINLAB_NATIVE AND NOT GRAINLAB_SANITIZE)
+if(GRAINLAB_NATIVE)
   set(CMAKE_REQUIRED_FLAGS -march=native)
 endif()
 check_cxx_source_compiles("#ifndef __FMA__\n#error no FMA\n#endif\nint main() { return 0; }" grainlab_target_has_fma)
