@@ -182,11 +182,11 @@ int wall_id(lua_State* L) {
     return 1;
 }
 
+// wall:ends() -> ax, ay, bx, by: a point comes back as its coordinates, as d:position() does.
 int wall_ends(lua_State* L) {
     const Wall& w = wall(L, "wall:ends");
-    push_vec2(L, w.a);
-    push_vec2(L, w.b);
-    return 2;
+    for (const double v : {w.a.x, w.a.y, w.b.x, w.b.y}) lua_pushnumber(L, v);
+    return 4;
 }
 
 int wall_force(lua_State* L) {

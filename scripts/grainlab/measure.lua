@@ -29,7 +29,10 @@
 --     derive(snap) adds a protocol's own fields (e.g. q, p) once per snapshot.
 --   m:set_reference()       -- strains are measured from the box now (called by tracker())
 --   m:refresh_solid()       -- after bodies are added, removed or scaled: re-read the solid area
---   m:columns{"eps_y", "q", ...} -> {name = function}: history columns reading the snapshot
+--   m:columns({"eps_y", "q", ...} [, meta]) -> {name = function}: history columns reading the
+--                           snapshot; with meta ({name = {units =, description =}}, see
+--                           grainlab.columns) each column is {value =, units =, description =}
+--                           and a name meta lacks is an error
 local measure = {}
 
 local options = require("grainlab.options")
@@ -37,11 +40,11 @@ local options = require("grainlab.options")
 local order = {"bottom", "right", "top", "left"}   -- counter-clockwise
 
 local function wall_line(w)
-    local a, b = w:ends()
-    local dx, dy = b[1] - a[1], b[2] - a[2]
+    local ax, ay, bx, by = w:ends()
+    local dx, dy = bx - ax, by - ay
     local len = math.sqrt(dx * dx + dy * dy)
     -- The inward normal is the tangent turned a quarter counter-clockwise (the servo's convention).
-    return {a = a, tangent = {dx / len, dy / len}, normal = {-dy / len, dx / len}}
+    return {a = {ax, ay}, tangent = {dx / len, dy / len}, normal = {-dy / len, dx / len}}
 end
 
 -- Intersection of two lines (point p, direction t); nil if parallel.
@@ -143,13 +146,20 @@ function Tracker:now()
     return snap
 end
 
-function Tracker:columns(names)
+function Tracker:columns(names, meta)
     local columns = {}
     for _, name in ipairs(names) do
-        columns[name] = function()
+        local function value()
             local v = self:now()[name]
             if type(v) ~= "number" then options.fail("measure columns", "no number '" .. name .. "' in the snapshot") end
             return v
+        end
+        if meta then
+            local m = meta[name]
+            if not m then options.fail("measure columns", "no units and description for column '" .. name .. "'") end
+            columns[name] = {value = value, units = m.units, description = m.description}
+        else
+            columns[name] = value
         end
     end
     return columns

@@ -117,9 +117,13 @@ do
     local servo = scene:servo{walls = {wall}, stress = 1e5, max_speed = 0.3}
     scene:step(10)
     local _, vy = wall:velocity()
-    local a = wall:ends()
+    local ax, ay, bx, by = wall:ends()
     if vy ~= -0.3 then error("wall without contacts: velocity " .. vy .. ", want -0.3") end
-    check.near(a[2], 0.05 - 10 * 1e-6 * 0.3, 1e-13, "wall without contacts: position after 10 steps at the cap")
+    check.near(ay, 0.05 - 10 * 1e-6 * 0.3, 1e-13, "wall without contacts: position after 10 steps at the cap")
+    -- A translation along y: x unchanged, both ends at the same height.
+    if ax ~= 0.01 or bx ~= -0.01 or by ~= ay then
+        error(string.format("wall:ends() after a translation: (%g, %g) (%g, %g)", ax, ay, bx, by))
+    end
     if servo:stress() ~= 0 then error("no contacts: stress " .. servo:stress()) end
 end
 

@@ -34,8 +34,8 @@ local function run(family)
     local wyy, wxx = biaxial.wall_stresses(walls)
     local sum = 0
     for name, wall in pairs(walls) do
-        local a, b = wall:ends()
-        local xm, ym = 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])
+        local ax, ay, bx, by = wall:ends()
+        local xm, ym = 0.5 * (ax + bx), 0.5 * (ay + by)
         local fx, fy = wall:force()
         local m = wall:moment()
         sum = sum + fx * ym + fy * xm + ((name == "top" or name == "bottom") and m or -m)
