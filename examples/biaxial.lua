@@ -8,7 +8,8 @@
 --   grainlab examples/biaxial.lua recipe=consolidation porosity=0.17
 --                                      porosity 0.17 after consolidation (not at generation)
 --   grainlab examples/biaxial.lua ramp=0.002 tolerance=0.01   platen ramp, sigma_2 tolerance
--- Writes out/biaxial-<family>/: VTK frames, history.h5 (with the results as
+-- Writes out/biaxial-<family>/: VTK frames (biaxial.pvd: consolidation and shear, each frame
+-- labelled by its field data `phase`), history.h5 (with the results as
 -- attributes, and whether the assumptions held: shear_confining_held,
 -- shear_sigma2_max_deviation, consolidation_converged, consolidation_ended_by,
 -- generation_relax_ended_by, porosity_generation, porosity_shear_start,
@@ -39,6 +40,7 @@ local p = grainlab.params{
     out = "",                  -- default out/biaxial-<family>
     frames = 24,               -- VTK frames over the shear (0: the first and the last only)
     plot = true,               -- draw the PNG at the end
+    consolidation_frames_every = 500,  -- steps between frames while consolidating (recipe "generation")
     threads = 1,               -- 1 or 2: the same results bit for bit
     ramp = 0,                  -- axial strain over which the platen speed ramps up linearly (0: abrupt start)
     tolerance = 0.02,          -- sigma_2 may leave the confining stress by this (relative) before a warning
@@ -72,9 +74,21 @@ local _, generated = sample.generate{scene = scene, material = grain, region = {
                                      radius = {0.75e-3, 1.0e-3}, seed = p.seed,
                                      porosity = by_generation and p.porosity or p.porosity_generation,
                                      template = p.family == "clumps" and scene:clump_template{delta = p.delta} or nil}
+-- One VTK series, biaxial.pvd, from the start of consolidation to the end of
+-- shear; each frame's field data `phase` says which ("consolidation", "shear").
+local phase = "consolidation"
+local function series(s)
+    s:vtk{dir = out, name = "biaxial", every = 0, phase = function() return phase end}
+end
 local lateral, axial, consolidated, friction_factor
 if by_generation then
+    series(scene)
+    local framing = p.frames > 0 and scene:every(p.consolidation_frames_every, function() scene:frame() end)
     lateral, axial, consolidated = biaxial.consolidate{scene = scene, walls = walls, stress = {p.confining, p.confining}}
+    if framing then
+        scene:cancel(framing)
+        scene:frame()   -- the consolidated state
+    end
 else
     local prep = biaxial.prepare{scene = scene, walls = walls, material = grain, stress = {p.confining, p.confining},
                                  porosity = p.porosity, checkpoint = out .. "/generated.ckpt.h5"}
@@ -83,6 +97,9 @@ else
     scene, walls, grain, lateral, axial = prep.scene, prep.walls, prep.material, prep.lateral, prep.axial
     consolidated, friction_factor = prep.consolidation, prep.friction
     scene:set{threads = p.threads}
+    -- The consolidations ran in trial copies: the series starts at the chosen one's end.
+    phase = "consolidated"
+    series(scene)
 end
 local g = measure.geometry(walls)
 print(string.format("after consolidation: porosity %.4f, coordination %.2f, contact stress (%.4g, %.4g) Pa",
@@ -91,7 +108,8 @@ print(string.format("after consolidation: porosity %.4f, coordination %.2f, cont
 if p.shear_damping >= 0 then scene:set{local_damping = p.shear_damping} end
 local shear_steps = math.floor(p.final_strain / (p.inertial_number / (diameter * math.sqrt(density / p.confining))) /
                                scene:dt())
-scene:vtk{dir = out, name = "biaxial", every = p.frames > 0 and math.max(1, shear_steps // p.frames) or 0}
+phase = "shear"
+if p.frames > 0 then scene:every(math.max(1, shear_steps // p.frames), function() scene:frame() end) end
 local steps0 = scene:steps()
 local rows, rate, sheared = biaxial.shear{scene = scene, walls = walls, lateral = lateral, axial = axial,
                                           confining = p.confining, inertial_number = p.inertial_number,
@@ -126,3 +144,4 @@ local plot = string.format("/usr/bin/python3 %q %q %q", grainlab.scripts_dir .. 
                            out .. "/history.h5", out .. "/biaxial.png")
 if not p.plot then print("plot: skipped (plot=false)")
 elseif os.execute(plot) then print("plot: " .. out .. "/biaxial.png") else print("plot failed: " .. plot) end
+require("grainlab.render").print_command(out .. "/biaxial.pvd")

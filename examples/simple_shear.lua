@@ -121,3 +121,4 @@ local plot = string.format("/usr/bin/python3 %q %q %q", grainlab.scripts_dir .. 
                            out .. "/simple_shear.png", out .. "/history.h5")
 if not p.plot then print("plot: skipped (plot=false)")
 elseif os.execute(plot) then print("plot: " .. out .. "/simple_shear.png") else print("plot failed: " .. plot) end
+require("grainlab.render").print_command(out .. "/simple_shear.pvd")

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <exception>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -246,14 +247,28 @@ std::size_t Hdf5History::rows() const {
     return static_cast<std::size_t>(impl_->written) + impl_->pending.front().size();
 }
 
-void write_attributes(const std::string& path,
-                      const std::vector<std::pair<std::string, double>>& numbers,
-                      const std::vector<std::pair<std::string, std::string>>& texts) {
+void write_attributes(const std::string& path, const AttributeList& attributes,
+                      const AttributeList& if_absent) {
     QuietErrors quiet;
-    Attributes attributes;
-    for (const auto& [name, value] : numbers) attributes.emplace_back(name, value);
-    for (const auto& [name, text] : texts) attributes.emplace_back(name, text);
-    store_attributes(path, attributes);
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec) && !ec) {
+        Id created(check(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), path,
+                         "create the file"),
+                   H5Fclose);
+        check(created.reset(), path, "close the file");
+    }
+    Attributes all = attributes;
+    if (!if_absent.empty()) {
+        Id file(check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path, "open the file"),
+                H5Fclose);
+        for (const auto& [name, value] : if_absent) {
+            const htri_t there = check(H5Aexists_by_name(file.get(), "/", name.c_str(), H5P_DEFAULT),
+                                       path, "read attribute '" + name + "'");
+            if (there == 0) all.emplace_back(name, value);
+        }
+        check(file.reset(), path, "close the file");
+    }
+    store_attributes(path, all);
 }
 
 }  // namespace grainlab::io

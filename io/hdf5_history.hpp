@@ -81,11 +81,13 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-// Adds or replaces attributes on the root group of an existing HDF5 file
-// that no one has open (e.g. a results table after the run). Throws
+// Adds or replaces `attributes` on the root group of an HDF5 file that no
+// one has open (e.g. a results table after the run), creating the file when
+// the path does not exist. Each of `if_absent` is written only where the
+// file has no attribute of that name: the provenance of a separate results
+// file, while a history keeps the record of the run that made it. Throws
 // std::runtime_error naming the file on failure.
-void write_attributes(const std::string& path,
-                      const std::vector<std::pair<std::string, double>>& numbers,
-                      const std::vector<std::pair<std::string, std::string>>& texts);
+void write_attributes(const std::string& path, const AttributeList& attributes,
+                      const AttributeList& if_absent = {});
 
 }  // namespace grainlab::io

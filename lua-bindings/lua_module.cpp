@@ -98,25 +98,26 @@ int equivalent_rolling(lua_State* L) {
 }
 
 // grainlab.write_attributes(file, {name = number or string, ...}): root
-// attributes of a closed HDF5 file, e.g. a results table after a run.
+// attributes of a closed HDF5 file, e.g. a results table after a run; a file
+// that does not exist is created. The run's provenance goes with them into
+// a file that has none (a separate results file).
 int write_attributes(lua_State* L) {
     const std::string path = luaL_checkstring(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
-    std::vector<std::pair<std::string, double>> numbers;
-    std::vector<std::pair<std::string, std::string>> texts;
+    io::AttributeList attributes;
     lua_pushnil(L);
     while (lua_next(L, 2) != 0) {
         if (lua_type(L, -2) != LUA_TSTRING) raise(L, "grainlab.write_attributes: names must be strings");
         const std::string name = lua_tostring(L, -2);
         if (lua_type(L, -1) == LUA_TNUMBER)
-            numbers.emplace_back(name, lua_tonumber(L, -1));
+            attributes.emplace_back(name, lua_tonumber(L, -1));
         else if (lua_type(L, -1) == LUA_TSTRING)
-            texts.emplace_back(name, lua_tostring(L, -1));
+            attributes.emplace_back(name, std::string(lua_tostring(L, -1)));
         else
             raise(L, "grainlab.write_attributes: " + name + " must be a number or a string");
         lua_pop(L, 1);
     }
-    io::write_attributes(path, numbers, texts);
+    io::write_attributes(path, attributes, provenance(L).ended());
     return 0;
 }
 

@@ -48,6 +48,7 @@
 local options = require("grainlab.options")
 local measure = require("grainlab.measure")
 local restore = require("grainlab.restore")
+local column_meta = require("grainlab.columns")
 local biaxial = {}
 
 -- Sample dimensions from the wall positions (walls from scene:box).
@@ -298,7 +299,7 @@ function biaxial.shear(opts)
         o.lateral:set{stress = p0, max_speed = cap}
         platens(o.ramp_strain > 0 and 0 or rate)
         if o.history then
-            local columns = m:columns(biaxial.columns)
+            local columns = m:columns(biaxial.columns, column_meta.biaxial)
             scene:history{file = o.history, every = o.record_every, columns = columns}
         end
         local expected = math.floor(o.final_strain / rate / scene:dt())

@@ -60,6 +60,7 @@ local options = require("grainlab.options")
 local measure = require("grainlab.measure")
 local restore = require("grainlab.restore")
 local biaxial = require("grainlab.biaxial")
+local column_meta = require("grainlab.columns")
 local simple_shear = {}
 
 local function fold(deg)
@@ -362,7 +363,7 @@ function simple_shear.advance(run, opts)
         for _, name in ipairs(simple_shear.columns) do
             if name ~= "coordination" then names[#names + 1] = name end
         end
-        scene:history{file = o.history, every = record_every, columns = run.tracker:columns(names)}
+        scene:history{file = o.history, every = record_every, columns = run.tracker:columns(names, column_meta.simple_shear)}
     end
     local recorder = scene:every(record_every, record)
     if not o.quiet then

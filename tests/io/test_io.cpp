@@ -461,7 +461,7 @@ TEST_F(IoTest, HistoryErrorsNameThePathAndPrintNothing) {
         EXPECT_TRUE(contains(e.what(), path)) << e.what();
     }
     try {
-        write_attributes(path, {{"x", 1.0}}, {});
+        write_attributes(path, {{"x", 1.0}});
         ADD_FAILURE() << "expected std::runtime_error";
     } catch (const std::runtime_error& e) {
         EXPECT_TRUE(contains(e.what(), path)) << e.what();
@@ -488,13 +488,34 @@ TEST_F(IoTest, AttributesRoundTripAndCanBeReplacedLater) {
     }
 
     // After the run: add a number, turn a number into text.
-    write_attributes(path, {{"porosity", 0.18}}, {{"dt", "adaptive"}});
+    write_attributes(path, {{"porosity", 0.18}, {"dt", std::string("adaptive")}});
     H5Id file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
     ASSERT_GE(file.id, 0);
     EXPECT_EQ(read_number(file.id, "porosity"), 0.18);
     EXPECT_EQ(read_text(file.id, "dt"), "adaptive");
     EXPECT_EQ(read_text(file.id, "scene"), "biaxial test, 1000 disks");
     expect_rows(file.id, 5);
+}
+
+// A results file of its own is created and gets the provenance; a file that
+// has an attribute keeps it (a history keeps the record of the run that made it).
+TEST_F(IoTest, WriteAttributesCreatesAFileAndAddsOnlyAbsentProvenance) {
+    const std::string results = (dir / "results.h5").string();
+    const AttributeList provenance = {{"grainlab_commit", std::string("abc")}, {"wall_seconds", 2.5}};
+    write_attributes(results, {{"q_max", 2.5e6}}, provenance);
+    {
+        H5Id file{H5Fopen(results.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+        ASSERT_GE(file.id, 0);
+        EXPECT_EQ(read_number(file.id, "q_max"), 2.5e6);
+        EXPECT_EQ(read_text(file.id, "grainlab_commit"), "abc");
+        EXPECT_EQ(read_number(file.id, "wall_seconds"), 2.5);
+    }
+    write_attributes(results, {{"q_res", 1.5e6}}, {{"grainlab_commit", std::string("later")}});
+    H5Id file{H5Fopen(results.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+    ASSERT_GE(file.id, 0);
+    EXPECT_EQ(read_text(file.id, "grainlab_commit"), "abc");
+    EXPECT_EQ(read_number(file.id, "q_res"), 1.5e6);
+    EXPECT_EQ(read_number(file.id, "q_max"), 2.5e6);
 }
 
 namespace {

@@ -9,6 +9,10 @@ add_test(NAME lua_outputs COMMAND grainlab ${lua_dir}/outputs.lua dir=${CMAKE_CU
 add_test(NAME lua_provenance COMMAND grainlab ${lua_dir}/provenance.lua dir=${CMAKE_CURRENT_BINARY_DIR}/out-provenance)
 add_test(NAME lua_contacts COMMAND grainlab ${lua_dir}/contacts.lua WORKING_DIRECTORY ${lua_dir})
 add_test(NAME lua_gravity_change COMMAND grainlab ${lua_dir}/gravity_change.lua WORKING_DIRECTORY ${lua_dir})
+# examples/settle, biaxial and simple_shear run small: each history's provenance
+# and every column's units and description (h5dump -A); a separate results file.
+add_test(NAME lua_history_metadata COMMAND grainlab ${lua_dir}/history_metadata.lua exe=${exe}
+         examples=${PROJECT_SOURCE_DIR}/examples dir=${CMAKE_CURRENT_BINARY_DIR}/out-history-metadata)
 add_test(NAME lua_frames COMMAND grainlab ${lua_dir}/frames.lua exe=${exe} examples=${PROJECT_SOURCE_DIR}/examples
          dir=${CMAKE_CURRENT_BINARY_DIR}/out-frames)
 

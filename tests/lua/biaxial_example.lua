@@ -36,6 +36,23 @@ table.sort(achieved)
 want(I == achieved[(#achieved + 1) // 2] or math.abs(I / achieved[(#achieved + 1) // 2] - 1) < 0.05,
      string.format("achieved inertial number recorded (median %.3g, history's median %.3g)", I,
                    achieved[(#achieved + 1) // 2]))
+want(attribute("kr") == 500 and attribute("porosity_target") == 0.14,
+     string.format("k_r %g N m and the target porosity %g recorded", attribute("kr"), attribute("porosity_target")))
 want(type(attribute("generation_relax_ended_by")) == "string" and type(attribute("definition_shear_confining_held"))
      == "string", "the generation's relaxation criterion and the records' definitions are stored")
+-- The VTK series starts at consolidation: the frames before the shear's first
+-- history row are the start, one per 500 consolidation steps (the example's
+-- consolidation_frames_every) and the consolidated state.
+local pvd = assert(io.open(p.out .. "/biaxial.pvd")):read("a")
+local shear_t0, before, seen = column("time")[1], 0, {}
+for t in pvd:gmatch('timestep="([^"]+)"') do
+    if not seen[t] then
+        seen[t] = true
+        if tonumber(t) <= shear_t0 then before = before + 1 end
+    end
+end
+local consolidation_steps = attribute("consolidation_steps")
+want(before >= 2 and math.abs(before - (consolidation_steps // 500 + 2)) <= 1,
+     string.format("%d frames up to the start of shear for %d consolidation steps (every 500, the start and the end)",
+                   before, consolidation_steps))
 print("biaxial_example: ok")
