@@ -363,7 +363,8 @@ function simple_shear.advance(run, opts)
         for _, name in ipairs(simple_shear.columns) do
             if name ~= "coordination" then names[#names + 1] = name end
         end
-        scene:history{file = o.history, every = record_every, columns = run.tracker:columns(names, column_meta.simple_shear)}
+        scene:history{file = o.history, every = record_every,
+                      columns = run.tracker:columns(names, column_meta.simple_shear)}
     end
     local recorder = scene:every(record_every, record)
     if not o.quiet then
