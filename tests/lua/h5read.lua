@@ -5,7 +5,8 @@
 local h5 = {}
 
 function h5.column(file, name)
-    local cmd = string.format("h5dump -m %%.17g -d /history/%s %q 2>&1", name, file)
+    -- -A 0: the data alone (the column's units and description would follow it).
+    local cmd = string.format("h5dump -A 0 -m %%.17g -d /history/%s %q 2>&1", name, file)
     local dump = assert(io.popen(cmd)):read("a")
     local values = {}
     for line in (dump:match("DATA%s*{(.*)}") or ""):gmatch("%(%d+%):%s*([^\n]+)") do
