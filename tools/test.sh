@@ -17,7 +17,7 @@ case "$mode" in
   portable) dir=build-portable; flags=(-DCMAKE_BUILD_TYPE=Release -DGRAINLAB_NATIVE=OFF -DGRAINLAB_BENCH=OFF) ;;
   tsan)
     # CMakePresets.json's tsan preset holds the targets (grainlab, test_core,
-    # test_io), the tests (those of the two threading components: the step's
+    # test_io, test_runner), the tests (those of the two threading components: the step's
     # thread team and the VTK writer thread) and TSAN_OPTIONS.
     mkdir -p build-tsan
     cmake --preset tsan "${developer[@]}" > build-tsan/configure.log 2>&1 || { cat build-tsan/configure.log; exit 1; }
