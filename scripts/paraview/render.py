@@ -207,6 +207,9 @@ class Scene:
 
     def render(self, time, png):
         self.view.ViewTime = time
+        # The animation's time too, so that a state saved afterwards opens at this frame
+        # (otherwise the GUI and LoadState show the first one).
+        pv.GetAnimationScene().AnimationTime = time
         pv._DisableFirstRenderCameraReset()  # else the first Render() undoes place_camera
         pv.Render(self.view)
         pv.SaveScreenshot(png, self.view, ImageResolution=list(self.view.ViewSize),
