@@ -15,15 +15,7 @@ tests=()
 case "$mode" in
   release)  dir=build;          flags=(-DCMAKE_BUILD_TYPE=Release -DGRAINLAB_NATIVE=ON) ;;
   sanitize) dir=build-sanitize; flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRAINLAB_NATIVE=ON -DGRAINLAB_SANITIZE=ON -DGRAINLAB_BENCH=OFF) ;;
-  portable)
-    dir=build-portable
-    flags=(-DCMAKE_BUILD_TYPE=Release -DGRAINLAB_NATIVE=OFF -DGRAINLAB_BENCH=OFF)
-    # lua_simple_shear_small asserts the levelling's lean (< 1e-3) and s_xx
-    # (1%) of one 600-grain sample, numbers of the fma class: on baseline
-    # x86-64 the same seed gives another sample (lean 0.0015, s_xx 1.4% off).
-    # Left out here until its bounds hold for any sample (issue 11's test).
-    tests=(-E '^lua_simple_shear_small$')
-    ;;
+  portable) dir=build-portable; flags=(-DCMAKE_BUILD_TYPE=Release -DGRAINLAB_NATIVE=OFF -DGRAINLAB_BENCH=OFF) ;;
   tsan)
     # CMakePresets.json's tsan preset holds the targets (grainlab, test_core,
     # test_io, test_runner), the tests (those of the two threading components: the step's
