@@ -11,7 +11,6 @@ cd "$(dirname "$0")/.."
 mode=${1:-release}
 jobs=$(nproc)
 developer=(-DGRAINLAB_DEVELOPER=ON -DGRAINLAB_WERROR=ON)
-tests=()
 case "$mode" in
   release)  dir=build;          flags=(-DCMAKE_BUILD_TYPE=Release -DGRAINLAB_NATIVE=ON) ;;
   sanitize) dir=build-sanitize; flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRAINLAB_NATIVE=ON -DGRAINLAB_SANITIZE=ON -DGRAINLAB_BENCH=OFF) ;;
@@ -32,4 +31,4 @@ cmake -S . -B "$dir" "${developer[@]}" "${flags[@]}" > "$dir/configure.log" 2>&1
 cmake --build "$dir" -j "$jobs"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir "$dir" --output-on-failure -j "$jobs" --timeout 900 "${tests[@]}"
+ctest --test-dir "$dir" --output-on-failure -j "$jobs" --timeout 900
