@@ -116,7 +116,7 @@ int run_script(lua_State* L) {
 int main(int argc, char** argv) {
     // Output frames allocate and free megabytes each; by default glibc maps
     // such blocks fresh and unmaps them on free, so every frame paid its
-    // page faults again (a sixth of the frame's cost). Keep them in the heap.
+    // page faults again (a sizeable part of its cost). Keep them in the heap.
     mallopt(M_MMAP_THRESHOLD, 256 << 20);
     mallopt(M_TRIM_THRESHOLD, 512 << 20);
     std::string script;

@@ -18,14 +18,24 @@ VtkObserver::VtkObserver(std::uint64_t every, const std::string& dir, const std:
       series_(dir, name, compression),
       phase_(std::move(phase)) {}
 
-void VtkObserver::close() {
+namespace {
+
+// Closes an output and releases its claim, whether the closing succeeds or throws.
+template <typename Close>
+void close_and_release(io::OutputClaim& claim, Close&& close) {
     try {
-        series_.finish();
+        close();
     } catch (...) {
-        claim_.release();
+        claim.release();
         throw;
     }
-    claim_.release();
+    claim.release();
+}
+
+}  // namespace
+
+void VtkObserver::close() {
+    close_and_release(claim_, [this] { series_.finish(); });
 }
 
 void VtkObserver::observe(const Scene& scene) {
@@ -106,7 +116,7 @@ HistoryObserver::HistoryObserver(std::uint64_t every, const std::string& path, s
       file_(path, specs(columns_), provenance_.attributes) {}
 
 void HistoryObserver::close() {
-    try {
+    close_and_release(claim_, [this] {
         // The end of the run (a second close() finds the file closed: nothing to add).
         if (!closed_) {
             closed_ = true;
@@ -118,11 +128,7 @@ void HistoryObserver::close() {
             }
         }
         file_.close();
-    } catch (...) {
-        claim_.release();
-        throw;
-    }
-    claim_.release();
+    });
 }
 
 void HistoryObserver::observe(const Scene& scene) {
