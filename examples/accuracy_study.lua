@@ -46,11 +46,7 @@ local p = grainlab.params{
     every = 60,                 -- seconds between two status prints while the runs go on
 }
 
-local function list(text)
-    local out = {}
-    for item in text:gmatch("[^,%s]+") do out[#out + 1] = item end
-    return out
-end
+local list = study.list
 local function numbers(text)
     local out = {}
     for _, item in ipairs(list(text)) do out[#out + 1] = tonumber(item) or error("not a number: '" .. item .. "'") end
@@ -62,8 +58,7 @@ local function has(items, x)
 end
 
 local mean_radius = 0.875e-3
-local examples_dir = study.absolute(arg[0]):match("^(.*)/[^/]*$")
-local plan = study.plan{out = p.out, runs = p.runs ~= "" and p.runs or nil, examples = examples_dir}
+local plan = study.plan{out = p.out, runs = p.runs ~= "" and p.runs or nil, examples = study.folder_of(arg[0])}
 local tests, knobs, knob_tests = list(p.tests), list(p.knobs), list(p.knob_tests)
 
 local function add(test, family, seed, knob, value, changes, rate)

@@ -32,11 +32,7 @@ local p = grainlab.params{
     every = 60,                 -- seconds between two status prints while the runs go on
 }
 
-local function list(text)
-    local out = {}
-    for item in text:gmatch("[^,%s]+") do out[#out + 1] = item end
-    return out
-end
+local list = study.list
 
 -- "k=v k2=v2" into a table (numbers stay strings: the example parses them).
 local function pairs_of(text)
@@ -45,8 +41,7 @@ local function pairs_of(text)
     return t
 end
 
-local examples_dir = study.absolute(arg[0]):match("^(.*)/[^/]*$")
-local plan = study.plan{out = p.out, runs = p.runs ~= "" and p.runs or nil, examples = examples_dir}
+local plan = study.plan{out = p.out, runs = p.runs ~= "" and p.runs or nil, examples = study.folder_of(arg[0])}
 local example_of = {biaxial = "biaxial", simple_shear = "simple_shear"}
 for _, test in ipairs(list(p.tests)) do
     if not example_of[test] then error("tests: unknown test '" .. test .. "' (biaxial, simple_shear)") end

@@ -63,8 +63,9 @@ def summarise(rows, example, family, knob):
 
 
 def extrapolate(summary, m):
-    """q(I) linear in I through the seed means of the three smallest rates: the value at I -> 0."""
-    pts = sorted((float(v), s[m][0]) for v, s in summary.items() if s[m][2] > 0 and np.isfinite(s[m][0]))[:3]
+    """q(I) linear in I through the seed means of the two smallest rates: the value at I -> 0.
+    (q(I) is convex over 1e-4..1e-3, so a line through more rates would be pulled by the fastest.)"""
+    pts = sorted((float(v), s[m][0]) for v, s in summary.items() if s[m][2] > 0 and np.isfinite(s[m][0]))[:2]
     if len(pts) < 2:
         return math.nan
     x, y = np.array(pts).T
@@ -133,7 +134,7 @@ def main(argv):
                             gv[m] = np.array(sv[m])
                             gv[m].attrs["change"] = change(sv, ref, m)
                     if knob == "rate":
-                        md += ["", "Extrapolated to I -> 0 (linear in I through the three smallest rates' seed "
+                        md += ["", "Extrapolated to I -> 0 (linear in I through the two smallest rates' seed "
                                "means), and the reference's change from it:", ""]
                         for m in METRICS[example]:
                             x0 = extrapolate(s, m)

@@ -106,7 +106,7 @@ def figure(rows, example, family, deltas, path):
         if not runs:
             continue
         data = [dict(zip(columns, study_runs.history(r, columns))) for r in runs]
-        top = max(h[columns[0]].max() for h in data)
+        top = min(h[columns[0]].max() for h in data)   # the range every seed covers: the mean is over all of them
         grid = np.linspace(0, top, 400)
         label = f"δ {d:.2f}" if family == "clumps" else f"μr {float(runs[0]['attrs']['mu_r']):.3f} (δ {d:.2f})"
         for ax, (col, scale, ylabel) in zip(axes, panels):

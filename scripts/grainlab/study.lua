@@ -34,6 +34,18 @@ local function absolute(path)
 end
 study.absolute = absolute
 
+-- "a,b, c" -> {"a", "b", "c"} (a list parameter of a study script).
+function study.list(text)
+    local out = {}
+    for item in text:gmatch("[^,%s]+") do out[#out + 1] = item end
+    return out
+end
+
+-- The absolute folder of a file (a study script's own: study.folder_of(arg[0])).
+function study.folder_of(path)
+    return absolute(path):match("^(.*)/[^/]*$")
+end
+
 -- The grainlab executable running this script (the shell's parent process).
 function study.executable()
     return shell_output("readlink -f /proc/$PPID/exe")
