@@ -58,26 +58,42 @@ def summarise(rows, example, family, knob):
             continue
         s = {m: study_runs.mean_spread([metric(r, m) for r in runs]) for m in METRICS[example]}
         s["wall"] = study_runs.mean_spread([r["cpu"] for r in runs])
+        s["by_seed"] = {m: {r["seed"]: metric(r, m) for r in runs} for m in METRICS[example]}
         out[v] = s
     return out
 
 
-def extrapolate(summary, m):
-    """q(I) linear in I through the seed means of the two smallest rates: the value at I -> 0.
-    (q(I) is convex over 1e-4..1e-3, so a line through more rates would be pulled by the fastest.)"""
-    pts = sorted((float(v), s[m][0]) for v, s in summary.items() if s[m][2] > 0 and np.isfinite(s[m][0]))[:2]
-    if len(pts) < 2:
+def offset_at_zero(summary, m):
+    """I -> 0 as an offset from the smallest rate I1 (relative; for theta_sigma_25 in degrees / 45):
+    q(I) linear in I through I1 and the next rate I2, paired by seed, so q(0) = q(I1) - (q(I2) - q(I1))
+    I1 / (I2 - I1). (q(I) is convex over 1e-4..1e-3: a line through more rates would be pulled by the
+    fastest.)"""
+    rates = sorted((float(v), v) for v, s in summary.items() if s[m][2] > 0)
+    if len(rates) < 2:
         return math.nan
-    x, y = np.array(pts).T
-    slope, intercept = np.polyfit(x, y, 1)
-    return float(intercept)
+    (i1, v1), (i2, v2) = rates[0], rates[1]
+    return -change(summary[v2], summary[v1], m) * i1 / (i2 - i1)
+
+
+def error_at_zero(s, ref, m, e0):
+    """A value's change from the I -> 0 extrapolation (e0 from offset_at_zero, ref the smallest rate)."""
+    c = change(s, ref, m)
+    return c - e0 if m == "theta_sigma_25" else (1 + c) / (1 + e0) - 1
 
 
 def change(s, ref, m):
-    r = ref[m][0]
+    """Paired by seed: the mean over the seeds both have of (value - reference), over the reference's
+    mean on those seeds. A seed is the same generated and consolidated sample whatever the knob
+    (for the rate and the shear damping exactly, bit for bit), so pairing takes the sample-to-sample
+    scatter out of the change."""
+    seeds = sorted(set(s["by_seed"][m]) & set(ref["by_seed"][m]))
+    if not seeds:
+        return math.nan
+    d = np.mean([s["by_seed"][m][k] - ref["by_seed"][m][k] for k in seeds])
+    r = np.mean([ref["by_seed"][m][k] for k in seeds])
     if m == "theta_sigma_25":       # an angle: its change in degrees, over 45 (the critical-state inclination)
-        return (s[m][0] - r) / 45.0
-    return (s[m][0] - r) / abs(r) if r else math.nan
+        return d / 45.0
+    return d / abs(r) if r else math.nan
 
 
 def main(argv):
@@ -90,7 +106,7 @@ def main(argv):
     os.makedirs(os.path.join(out, "figures"), exist_ok=True)
     md = [f"# Accuracy against cost{' (PARTIAL)' if done < len(rows) else ''}", "",
           f"{done} of {len(rows)} runs done. Changes are relative to the knob's most accurate setting run "
-          "(marked ref): (seed mean - reference seed mean) / |reference|; theta_sigma_25 in degrees / 45. "
+          "(marked ref), paired by seed: mean over the seeds both were run with of (value - reference) / |reference's mean on those seeds|; theta_sigma_25 in degrees / 45. "
           "Spread: sample standard deviation over the seeds, relative to the mean. Cost: CPU time of one run, whole "
           "script (generation, consolidation, shear), single thread (= its wall time on an idle machine; the "
           "machine was shared, which inflates wall times), seed mean.", ""]
@@ -134,21 +150,20 @@ def main(argv):
                             gv[m] = np.array(sv[m])
                             gv[m].attrs["change"] = change(sv, ref, m)
                     if knob == "rate":
-                        md += ["", "Extrapolated to I -> 0 (linear in I through the two smallest rates' seed "
-                               "means), and the reference's change from it:", ""]
+                        md += ["", "Extrapolated to I -> 0 (linear in I through the two smallest rates, paired by "
+                               "seed), and each rate's change from it:", ""]
+                        e0 = {m: offset_at_zero(s, m) for m in METRICS[example]}
                         for m in METRICS[example]:
-                            x0 = extrapolate(s, m)
-                            g.attrs[f"extrapolated_{m}"] = x0
-                            d = (ref[m][0] - x0) / abs(x0) if x0 else math.nan
-                            md.append(f"- {m}: I -> 0: {x0:.4g} (I = {ref_v}: {d * 100:+.1f}%)")
+                            r0 = ref[m][0] * (1 + e0[m]) if m != "theta_sigma_25" else ref[m][0] + 45 * e0[m]
+                            g.attrs[f"extrapolated_{m}"] = r0
+                            moves = ", ".join(f"I = {v}: {error_at_zero(sv, ref, m, e0[m]) * 100:+.1f}%"
+                                              for v, sv in s.items())
+                            md.append(f"- {m}: I -> 0: {r0:.4g} ({moves})")
                         # The recommendation: the largest rate whose judged changes from I -> 0 are within tol.
                         for tol in (0.01, 0.03, 0.10):
                             ok = []
                             for v, sv in s.items():
-                                errs = []
-                                for m in JUDGED[example]:
-                                    x0 = extrapolate(s, m)
-                                    errs.append(abs((sv[m][0] - x0) / (45.0 if m == "theta_sigma_25" else abs(x0))))
+                                errs = [abs(error_at_zero(sv, ref, m, e0[m])) for m in JUDGED[example]]
                                 if max(errs) <= tol:
                                     ok.append((float(v), sv["wall"][0], max(errs)))
                             best = max(ok) if ok else None

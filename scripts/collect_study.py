@@ -49,10 +49,12 @@ def value(row, key):
 
 
 def mu_r_of(rows, delta):
+    """The runs' mu_r; without a done disk run, the exact equal-area formula (SPEC) the examples use."""
     for r in rows:
         if r["done"] and r["family"] == "disks" and abs(r["delta"] - delta) < 1e-9:
             return float(r["attrs"]["mu_r"])
-    return math.nan
+    area = 2 * math.pi - 2 * math.acos(delta / 2) + delta * math.sqrt(1 - delta * delta / 4)
+    return delta * math.sqrt(math.pi / area) / (2 * math.pi)
 
 
 def fmt(m, s, n, scale):
