@@ -178,8 +178,10 @@ def main(argv):
                         for v, x, y in zip(s, xs, ys):
                             if m == METRICS[example][0]:
                                 ax.annotate(v, (x, y), fontsize=6, alpha=0.7)
-                    floor = abs(ref[METRICS[example][0]][1] / ref[METRICS[example][0]][0]) * 100
-                    if ref[METRICS[example][0]][2] > 1:
+                    # The floor: the seed spread of the first metric at the value run with the most seeds.
+                    most = max(s.values(), key=lambda sv: sv[METRICS[example][0]][2])[METRICS[example][0]]
+                    floor = abs(most[1] / most[0]) * 100
+                    if most[2] > 1:
                         ax.axhline(floor, color="k", ls=":" if family == "clumps" else "-.", lw=0.8,
                                    label=f"{METRICS[example][0]} seed spread {FAMILY[family]}")
                 ax.set_title(knob, fontsize=9)
