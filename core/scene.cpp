@@ -179,6 +179,14 @@ void Scene::set_time_step(double dt, double safety) {
 }
 
 std::uint32_t Scene::add_shear_cell(const ShearCellDef& def) {
+    // Every cell sets its walls' velocities each step, held or running: a
+    // second cell on a wall would fight the first (e.g. the consolidation's
+    // levelling cell, which simple_shear.start{cell =} shears on with).
+    for (const ShearCell& other : shear_cells_)
+        for (std::uint32_t id : {def.bottom, def.right, def.top, def.left})
+            for (std::uint32_t taken : {other.def.bottom, other.def.right, other.def.top, other.def.left})
+                require(id != taken, "shear cell", "walls", "walls of no other shear cell (restart that cell instead); wall id",
+                        id);
     shear_cells_.push_back(make_shear_cell(def, walls_, wall_index(def.bottom), wall_index(def.right),
                                            wall_index(def.top), wall_index(def.left)));
     return static_cast<std::uint32_t>(shear_cells_.size() - 1);

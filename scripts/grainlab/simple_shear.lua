@@ -95,9 +95,7 @@ local consolidate_spec = {
 -- as an inclination in [0, 180) (90: vertical), and the tensor.
 local function stress_direction(scene, walls)
     local sxx, syy, sxy = scene:stress(measure.geometry(walls).area)
-    local theta = grainlab.principal(sxx, syy, sxy)
-    if theta < 0 then theta = theta + 180 end
-    return theta, sxx, syy, sxy
+    return inclination(grainlab.principal(sxx, syy, sxy)), sxx, syy, sxy
 end
 
 -- Levelling. A consolidated packing keeps a residual shear stress: with

@@ -134,6 +134,8 @@ TEST(ShearCell, RestartGoesOnFromTheHeldLean) {
     const double t = 500 * set.dt, g = std::sin(phase0 + 0.5 * w * t * t / t_ramp);
     EXPECT_NEAR(c.scene.shear_cell(k).gamma(), g, 1e-12);
     EXPECT_NEAR(shear_cell_geometry(c.scene.shear_cell(k), c.scene.walls()).gamma, g, 1e-9);
+    // A second cell on the same walls would fight this one for their velocities.
+    EXPECT_THROW(c.scene.add_shear_cell(def), InputError);
     EXPECT_THROW(c.scene.restart_shear_cell(k, NAN, 0.0), InputError);
     EXPECT_THROW(c.scene.restart_shear_cell(k, 1.0, -1.0), InputError);
 }
