@@ -1,6 +1,8 @@
 -- The study driver end to end, reduced: examples/study.lua with 2 experiments
--- (the biaxial test of clumps and disks, delta 1.10) x 2 seeds at 200 grains
--- and a short strain, through GNU parallel and the collector. Checks that the
+-- (the biaxial test of clumps and disks, delta 1.10) x 2 seeds at 600 grains
+-- and a short strain (long enough, ~5 s a run, that the status printed every
+-- second sees runs running on a fast idle machine: at 200 grains they took
+-- ~0.3 s and the check below failed there), through GNU parallel and the collector. Checks that the
 -- table and the figures are made with finite values, that each table entry is
 -- the mean and sample standard deviation of the runs' own results (read back
 -- independently from each history.h5), and that a rerun skips the done runs
@@ -37,7 +39,7 @@ local function dataset(file, path)
 end
 
 os.execute(string.format("rm -rf %q", p.out))
-local args = "tests=biaxial families=clumps,disks deltas=1.10 seeds=2 biaxial_count=200 inertial_number=1e-3 "
+local args = "tests=biaxial families=clumps,disks deltas=1.10 seeds=2 biaxial_count=600 inertial_number=1e-4 "
              .. "biaxial_extra=final_strain=0.02 jobs=2"
 local first = run(args .. " every=1")
 want(first:match("4 runs: 4 done, 0 running, 0 stopped"), "4 runs (2 experiments x 2 seeds) done by GNU parallel")
