@@ -8,3 +8,6 @@ target_include_directories(grainlab_bench_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 
 add_executable(bench_step bench_step.cpp)
 target_link_libraries(bench_step PRIVATE grainlab_bench_scenes benchmark::benchmark grainlab_warnings)
+
+add_executable(bench_side_by_side side_by_side.cpp)
+target_link_libraries(bench_side_by_side PRIVATE grainlab_bench_scenes grainlab_warnings)

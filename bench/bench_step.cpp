@@ -16,8 +16,9 @@ using grainlab::bench::PackingSpec;
 
 enum class Law { frictionless, frictional, rolling, clumps };
 
-// Packings are costly to make: build each once per process.
-Packing& packing(std::size_t count, Law law) {
+// Packings are costly to make: build each once per process. Const: the cases
+// step copies, never the cached packing.
+const Packing& packing(std::size_t count, Law law) {
     static std::map<std::pair<std::size_t, Law>, Packing> cache;
     auto key = std::make_pair(count, law);
     auto it = cache.find(key);
@@ -33,7 +34,7 @@ Packing& packing(std::size_t count, Law law) {
         // Beyond 100k disks, copies of the 5792-disk packing side by side.
         constexpr std::size_t kLargest = 100000;
         if (count > kLargest) {
-            Packing& tile = packing(5792, law);
+            const Packing& tile = packing(5792, law);
             it = cache.emplace(key, grainlab::bench::make_tiled_packing(tile, count)).first;
         } else {
             it = cache.emplace(key, grainlab::bench::make_dense_packing(spec)).first;
@@ -68,7 +69,11 @@ void report(benchmark::State& state, const grainlab::Scene& s, std::uint64_t ste
 }
 
 // The timed loop every case shares: batches of 100 steps, then the counters.
+// Each case steps its own copy of a cached packing, so that every repetition
+// starts from the same state; the copy's first steps (the pair-list rebuild a
+// copy or a changed setting asks for) are not timed.
 void time_steps(benchmark::State& state, grainlab::Scene& s) {
+    s.step(10);
     const grainlab::StageTimes t0 = s.stage_times();
     std::uint64_t steps = 0;
     for (auto _ : state) {
@@ -80,8 +85,7 @@ void time_steps(benchmark::State& state, grainlab::Scene& s) {
 
 void run(benchmark::State& state, Law law) {
     const auto count = static_cast<std::size_t>(state.range(0));
-    Packing& p = packing(count, law);
-    grainlab::Scene& s = *p.scene;
+    grainlab::Scene s = *packing(count, law).scene;
     time_steps(state, s);
 }
 
@@ -90,7 +94,7 @@ void run(benchmark::State& state, Law law) {
 enum class Effect { none, frictionless, rolling, viscous, energy, gravity };
 
 void effect(benchmark::State& state, Effect e) {
-    Packing& base = packing(5792, Law::frictional);
+    const Packing& base = packing(5792, Law::frictional);
     grainlab::Scene s = *base.scene;
     grainlab::Material m = s.materials().materials[0];
     if (e == Effect::frictionless) m.friction = 0.0;
@@ -99,17 +103,15 @@ void effect(benchmark::State& state, Effect e) {
     s.set_material(0, m);
     if (e == Effect::energy) s.set_track_energy(true);
     if (e == Effect::gravity) s.set_gravity({0.0, -9.81});
-    s.step(10);   // the rebuild that the material change asks for, outside the timing
     time_steps(state, s);
 }
 
 // Threads: a copy of the frictional packing stepped on 1 or 2 threads (the
 // same bits either way), so the two rows compare like with like.
 void threads(benchmark::State& state) {
-    Packing& base = packing(static_cast<std::size_t>(state.range(1)), Law::frictional);
+    const Packing& base = packing(static_cast<std::size_t>(state.range(1)), Law::frictional);
     grainlab::Scene s = *base.scene;
     s.set_threads(static_cast<unsigned>(state.range(0)));
-    s.step(10);
     time_steps(state, s);
 }
 

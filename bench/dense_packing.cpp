@@ -67,7 +67,7 @@ Packing make_tiled_packing(const Packing& tile, std::size_t count) {
     // Columns x rows of w x 2w tiles with the box's aspect 1:2 near: rows = columns.
     const auto cols = static_cast<std::size_t>(std::ceil(std::sqrt(double(tiles))));
     const std::size_t rows = (tiles + cols - 1) / cols;
-    // The tile's lid may have come down a little (it is compressed while benchmarked).
+    // The tile's lid, where it is (a tile stepped under compression has come down).
     const double tile_height = t.walls()[t.wall_index(tile.top_wall)].a.y;
     Packing p;
     p.width = double(cols) * tile.width;
