@@ -13,7 +13,8 @@
 #                                   if installed: apt-get install lammps liggghts)
 #   bench/results/output.csv        bench/output_overhead.sh: a 100k-step run with
 #                                   and without VTK every 1% + HDF5 every 100 steps
-#   bench/results/whole_runs.csv    bench/whole_runs.sh: the full-size biaxial tests
+#   bench/results/whole_runs.csv    bench/whole_runs.sh: the full-size biaxial and simple
+#                                   shear tests, disks and clumps: shear steps, wall and CPU time
 #   bench/run.sh [Google Benchmark flags, e.g. --benchmark_filter=threads]
 # With flags only the step benchmarks run. Run it on a quiet machine: the
 # ratios compare rows of one run, but a busy second core spoils the 2-thread rows.
