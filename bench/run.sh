@@ -15,6 +15,8 @@
 #                                   and without VTK every 1% + HDF5 every 100 steps
 #   bench/results/whole_runs.csv    bench/whole_runs.sh: the full-size biaxial and simple
 #                                   shear tests, disks and clumps: shear steps, wall and CPU time
+#   bench/results/targets.csv       bench/targets.py: issue 15's targets read off the CSVs above,
+#                                   each with its goal and whether this run meets it
 #   bench/run.sh [Google Benchmark flags, e.g. --benchmark_filter=threads]
 # With flags only the step benchmarks run. Run it on a quiet machine: the
 # ratios compare rows of one run, but a busy second core spoils the 2-thread rows.
@@ -49,4 +51,5 @@ if [ $# -eq 0 ]; then
   bench/output_overhead.sh
   bench/whole_runs.sh
 fi
+/usr/bin/python3 bench/targets.py
 echo "bench/run.sh: $(( ($(date +%s) - start) / 60 )) min wall"
