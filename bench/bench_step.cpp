@@ -42,6 +42,11 @@ const Packing& packing(std::size_t count, Law law) {
         // Slow enough to stay quasi-static, fast enough that the pair list is rebuilt now and then:
         // 0.09 m/s, a strain rate of 0.5/s of the 5792-disk box (180 mm high).
         grainlab::bench::start_compression(it->second, 0.09);
+        // The first 1000 steps of the compression rebuild the pair list two to three
+        // times as often as later (100k disks: 9 rebuilds per 1000 steps, then 3): step
+        // past them once, so that every repetition times the steady compression. The
+        // tiled packing rebuilds as often as later from the start (its seams settled).
+        if (count <= kLargest) it->second.scene->step(2000);
     }
     return it->second;
 }
@@ -131,8 +136,14 @@ BENCHMARK_CAPTURE(effect, plus_gravity, Effect::gravity)->Unit(benchmark::kMilli
 BENCHMARK(frictionless)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(rolling)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(clumps)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(threads)->ArgNames({"threads", "disks"})->Args({1, 5792})->Args({2, 5792})->Args({1, 100000})->Args({2, 100000})
+// From 100k disks a second holds a few batches of 100 steps, and the pair list
+// is rebuilt every ~400 steps: 1000 steps per repetition, so that the rebuilds'
+// share is measured, not 0 or 1 rebuild in 100 steps.
+BENCHMARK(threads)->ArgNames({"threads", "disks"})->Args({1, 5792})->Args({2, 5792})
     ->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
-BENCHMARK(frictional)->Arg(5792)->Arg(1000)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(threads)->ArgNames({"threads", "disks"})->Args({1, 100000})->Args({2, 100000})
+    ->Unit(benchmark::kMillisecond)->Iterations(10)->UseRealTime();
+BENCHMARK(frictional)->Arg(5792)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(frictional)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->Iterations(10);
 
 BENCHMARK_MAIN();

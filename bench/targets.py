@@ -20,13 +20,13 @@ def read(path):
 
 
 def medians(rows):
-    """Google Benchmark's median rows by case name (without min_time and aggregate)."""
+    """Google Benchmark's median rows by case name (without min_time, iterations, real_time, aggregate)."""
     out = {}
     for r in rows:
         name = r["name"]
         if not name.endswith("_median"):
             continue
-        case = "/".join(p for p in name[: -len("_median")].split("/") if not p.startswith("min_time") and p != "real_time")
+        case = "/".join(p for p in name[: -len("_median")].split("/") if not p.startswith(("min_time", "iterations")) and p != "real_time")
         out[case] = r
     return out
 
