@@ -463,6 +463,9 @@ void Scene::set_material(std::uint32_t index, const Material& m) {
 
 void Scene::set_local_damping(double alpha) {
     require(alpha >= 0 && alpha < 1, "scene", "local_damping", "in [0, 1)", alpha);
+    // Local damping scales the forces by up to 1 + alpha, and the
+    // automatic step with it (core/time_step.hpp): choose it again.
+    if (alpha != settings_.local_damping && settings_.dt <= 0) dirty_ = true;
     settings_.local_damping = alpha;
 }
 

@@ -236,6 +236,7 @@ private:
     void place_members(std::size_t clump);
     bool needs_rebuild(double max_disk_d2) const;
     void choose_step();
+    StepBound compute_bound() const;   // the bound on the current pair lists (core/time_step.hpp)
     void advance_walls(EnergyStep& e);
     [[noreturn]] void report_bad_state() const;
     void check_domain();

@@ -81,8 +81,7 @@ void Scene::report_bad_state() const {
             throw RunError(message("step ", step_count_ + 1, ": body ", disks_.id[k],
                                    " has a non-finite state: position (", d.x, ", ", d.y, "), velocity (", d.vx, ", ",
                                    d.vy, "), omega ", d.w, "; time step ", dt_, " s, critical bound ",
-                                   critical_step(disks_, clumps_, walls_, materials_, disk_pairs_, wall_pairs_)
-                                       .critical_dt,
+                                   compute_bound().critical_dt,
                                    " s"));
     }
     throw RunError(message("step ", step_count_ + 1, ": a non-finite state (body not found)"));
@@ -147,8 +146,7 @@ void Scene::choose_step() {
     if (settings_.dt > 0) {
         dt_ = settings_.dt;
     } else {
-        const double target = settings_.dt_safety * critical_step(disks_, clumps_, walls_, materials_, disk_pairs_,
-                                                                  wall_pairs_).critical_dt;
+        const double target = settings_.dt_safety * compute_bound().critical_dt;
         // Shrink at once (stability); grow only past 10% so the step does not jitter.
         if (dt_ == 0.0 || target < dt_ || target > 1.1 * dt_) dt_ = std::isfinite(target) ? target : dt_;
         if (dt_ == 0.0) dt_ = 1e-6;   // no disk at all: nothing limits the step
@@ -158,7 +156,11 @@ void Scene::choose_step() {
 
 StepBound Scene::step_bound() {
     if (dirty_) rebuild();
-    return critical_step(disks_, clumps_, walls_, materials_, disk_pairs_, wall_pairs_);
+    return compute_bound();
+}
+
+StepBound Scene::compute_bound() const {
+    return critical_step(disks_, clumps_, walls_, materials_, disk_pairs_, wall_pairs_, settings_.local_damping);
 }
 
 bool Scene::needs_rebuild(double max_disk_d2) const {

@@ -10,23 +10,126 @@ namespace grainlab {
 
 namespace {
 
-// One contact's three constraint directions (normal, shear, and later rolling)
-// as mass-normalised rows over the six degrees of freedom (x, y, theta of each
-// body). A held degree of freedom has infinite mass: its entries vanish.
-struct Row6 {
-    std::array<double, 6> v{};
-    double l1() const {
-        double s = 0.0;
-        for (double e : v) s += std::fabs(e);
-        return s;
+// A body's three degrees of freedom (x, y, theta), mass-normalised.
+using Vec3 = std::array<double, 3>;
+// A 3x3 block of the mass-normalised stiffness matrix, row-major.
+using Block = std::array<double, 9>;
+
+void add_outer(Block& m, double k, const Vec3& u, const Vec3& v) {
+    for (int p = 0; p < 3; ++p)
+        for (int q = 0; q < 3; ++q) m[3 * p + q] += k * u[p] * v[q];
+}
+
+// Largest eigenvalue of a symmetric 3x3 matrix, closed form (the
+// trigonometric solution of the characteristic cubic).
+double largest_eigenvalue(const Block& a) {
+    const double p1 = a[1] * a[1] + a[2] * a[2] + a[5] * a[5];
+    const double q = (a[0] + a[4] + a[8]) / 3.0;
+    const double d0 = a[0] - q, d1 = a[4] - q, d2 = a[8] - q;
+    const double p2 = d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * p1;
+    if (!(p2 > 0.0)) return q;   // a multiple of the identity (or zero)
+    const double p = std::sqrt(p2 / 6.0);
+    // det((A - qI) / p) / 2, clamped against round-off.
+    const double b0 = d0 / p, b1 = d1 / p, b2 = d2 / p, x = a[1] / p, y = a[2] / p, z = a[5] / p;
+    const double r = 0.5 * (b0 * (b1 * b2 - z * z) - x * (x * b2 - z * y) + y * (x * z - b1 * y));
+    const double phi = std::acos(std::clamp(r, -1.0, 1.0)) / 3.0;
+    return q + 2.0 * p * std::cos(phi);
+}
+
+// The spectral norm of a 3x3 block: sqrt of the largest eigenvalue of B^T B.
+double spectral_norm(const Block& b) {
+    Block g{};
+    for (int p = 0; p < 3; ++p)
+        for (int q = 0; q < 3; ++q)
+            for (int k = 0; k < 3; ++k) g[3 * p + q] += b[3 * k + p] * b[3 * k + q];
+    return std::sqrt(std::max(largest_eigenvalue(g), 0.0));
+}
+
+// The mass-normalised matrix of a contact network (stiffness, or dashpots) as
+// 3x3 blocks: one diagonal block per body, one coupling block per contact.
+//
+// Its largest eigenvalue is bounded by the block form of Gershgorin's theorem
+// (Feingold & Varga 1962): every eigenvalue lambda of a symmetric matrix with
+// blocks A_ij satisfies, for some i, lambda - lambda_max(A_ii) <= sum_j
+// ||A_ij||_2 w_j / w_i, for any positive weights w (the theorem applied to the
+// similar matrix W^-1 A W). The norm of a sum of coupling blocks is at most
+// the sum of their norms, so two contacts between one pair of clumps may
+// enter one by one. Unlike the scalar row sums used before, the block's
+// spectral norm does not add the normal and the shear rows of a contact
+// blindly, nor the x and y entries of one direction (|n_x| + |n_y| is up to
+// sqrt(2) times |n|). The weights are a few power iterations of the matrix of
+// those norms, whose Collatz-Wielandt ratio max_i (N w)_i / w_i is then the
+// bound: rigorous for any positive w, tighter as w nears N's Perron vector.
+class BlockNetwork {
+public:
+    explicit BlockNetwork(std::size_t bodies) : diag_(bodies, Block{}) {}
+
+    // One direction's rows, u on body a and v on body b (b < 0: a wall, which
+    // has no rows), with stiffness (or dashpot) k.
+    void add(double k, long a, const Vec3& u, long b, const Vec3& v) {
+        add_outer(diag_[a], k, u, u);
+        if (b < 0) return;
+        add_outer(diag_[b], k, v, v);
+        Block& c = coupling(a, b);
+        add_outer(c, k, u, v);
     }
+    // Ends the contact begun by the add() calls since the last end_contact().
+    void end_contact() { open_ = false; }
+
+    // An upper bound on the largest eigenvalue, and the body where it is reached.
+    std::pair<double, std::size_t> bound(int iterations = 8) const {
+        const std::size_t n = diag_.size();
+        if (n == 0) return {0.0, 0};
+        std::vector<double> own(n), w(n, 1.0), next(n);
+        for (std::size_t i = 0; i < n; ++i) own[i] = std::max(largest_eigenvalue(diag_[i]), 0.0);
+        std::vector<double> norms(couplings_.size());
+        for (std::size_t c = 0; c < couplings_.size(); ++c) norms[c] = spectral_norm(couplings_[c].block);
+        auto apply = [&](const std::vector<double>& x, std::vector<double>& y) {
+            for (std::size_t i = 0; i < n; ++i) y[i] = own[i] * x[i];
+            for (std::size_t c = 0; c < couplings_.size(); ++c) {
+                y[couplings_[c].a] += norms[c] * x[couplings_[c].b];
+                y[couplings_[c].b] += norms[c] * x[couplings_[c].a];
+            }
+        };
+        for (int it = 0; it < iterations; ++it) {
+            apply(w, next);
+            const double top = *std::max_element(next.begin(), next.end());
+            if (!(top > 0.0)) return {0.0, 0};
+            // A body with nothing on it keeps weight 1: it couples to no one.
+            for (std::size_t i = 0; i < n; ++i) w[i] = next[i] > 0.0 ? next[i] / top : 1.0;
+        }
+        apply(w, next);
+        double best = 0.0;
+        std::size_t where = 0;
+        for (std::size_t i = 0; i < n; ++i)
+            if (next[i] / w[i] > best) best = next[i] / w[i], where = i;
+        // The closed-form eigenvalues carry round-off of order 1e-15 relative.
+        return {best * (1.0 + 1e-12), where};
+    }
+
+private:
+    struct Coupling {
+        std::size_t a, b;
+        Block block;
+    };
+    Block& coupling(long a, long b) {
+        if (!open_) {
+            couplings_.push_back({std::size_t(a), std::size_t(b), Block{}});
+            open_ = true;
+        }
+        return couplings_.back().block;
+    }
+    std::vector<Block> diag_;
+    std::vector<Coupling> couplings_;
+    bool open_ = false;
 };
 
-// One end of a contact as the rigid body that carries it: where its
-// Gershgorin rows are, its mass scalings (zero where held), and its centroid
-// (a clump member's contacts turn the clump about the clump's centroid).
+// One end of a contact as the rigid body that carries it: its index among
+// the bodies (free disks by row, then clumps), its mass scalings (zero where
+// held), and its centroid (a clump member's contacts turn the clump about
+// the clump's centroid).
 struct Body {
-    std::size_t rows;     // index of the body's first of three row sums
+    long index;
     double tx, ty, r;     // 1/sqrt(m), 1/sqrt(m), 1/sqrt(I), zero where held
     Vec2 centre;
 };
@@ -38,11 +141,11 @@ Body body_of(const DiskStore& disks, const ClumpStore& clumps, std::size_t row) 
     Body b;
     if (c == kNoClump) {
         im = disks.inv_mass[row], ii = disks.inv_inertia[row];
-        b.rows = 3 * row;
+        b.index = long(row);
         b.centre = {disks.kin[row].x, disks.kin[row].y};
     } else {
         im = clumps.inv_mass[c], ii = clumps.inv_inertia[c];
-        b.rows = 3 * (disks.size() + c);
+        b.index = long(disks.size() + c);
         b.centre = clumps.pos[c];
     }
     const double st = std::sqrt(im);
@@ -52,49 +155,42 @@ Body body_of(const DiskStore& disks, const ClumpStore& clumps, std::size_t row) 
     return b;
 }
 
-// The rows of one direction d (unit) acting at point p: for the first body
-// (d, arm x d), for the second the negative; `second` may be null (a wall).
-Row6 direction_row(Vec2 d, Vec2 p, const Body& a, const Body* b) {
-    Row6 row{{d.x * a.tx, d.y * a.ty, cross(p - a.centre, d) * a.r, 0.0, 0.0, 0.0}};
-    if (b) {
-        row.v[3] = -d.x * b->tx;
-        row.v[4] = -d.y * b->ty;
-        row.v[5] = -cross(p - b->centre, d) * b->r;
-    }
-    return row;
+// The mass-normalised rows of a unit direction d acting at point p on body
+// a: (d_x, d_y, arm x d) scaled; body b takes the negative.
+Vec3 direction_row(Vec2 d, Vec2 p, const Body& a) {
+    return {d.x * a.tx, d.y * a.ty, cross(p - a.centre, d) * a.r};
 }
-
-// Add k * |row_p| * |row|_1 to each of the six Gershgorin row sums.
-void add_rows(double k, const Row6& row, double* sums_i, double* sums_j) {
-    const double l1 = row.l1();
-    for (int p = 0; p < 3; ++p) sums_i[p] += k * std::fabs(row.v[p]) * l1;
-    if (sums_j)
-        for (int p = 0; p < 3; ++p) sums_j[p] += k * std::fabs(row.v[3 + p]) * l1;
-}
+Vec3 negated(const Vec3& v) { return {-v[0], -v[1], -v[2]}; }
 
 }  // namespace
 
 StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const std::vector<Wall>& walls,
-                        const MaterialTable& materials, const DiskPairs& disk_pairs, const WallPairs& wall_pairs) {
-    const std::size_t n = disks.size();
-    std::vector<double> sums(3 * (n + clumps.size()), 0.0);
-    // Gershgorin row sums of the mass-normalised dashpot matrix, built like the
-    // normal stiffness rows with c = 2 z sqrt(m_eff kn) (see below).
-    std::vector<double> damping_sums;
-    // Adds one contact's rows; `b` is null for a wall contact.
+                        const MaterialTable& materials, const DiskPairs& disk_pairs, const WallPairs& wall_pairs,
+                        double local_damping) {
+    const std::size_t n = disks.size(), bodies = n + clumps.size();
+    BlockNetwork stiffness(bodies);
+    // The dashpot matrix, built like the normal stiffness with c = 2 z
+    // sqrt(m_eff kn) (see below); only when some pair has dashpots.
+    std::vector<BlockNetwork> damping;
+    // Adds one contact; `b` is null for a wall contact.
     auto add_contact = [&](const PairCoefficients& c, Vec2 nrm, Vec2 point, const Body& a, const Body* b,
                            double rolling_radius, double m_eff) {
-        double* sa = &sums[a.rows];
-        double* sb = b ? &sums[b->rows] : nullptr;
-        const Row6 normal = direction_row(nrm, point, a, b);
-        add_rows(c.kn, normal, sa, sb);
-        if (c.friction > 0) add_rows(c.ks, direction_row(perp(nrm), point, a, b), sa, sb);
+        const long bi = b ? b->index : -1;
+        const Vec3 un = direction_row(nrm, point, a), vn = b ? negated(direction_row(nrm, point, *b)) : Vec3{};
+        stiffness.add(c.kn, a.index, un, bi, vn);
+        if (c.friction > 0) {
+            const Vec2 t = perp(nrm);
+            stiffness.add(c.ks, a.index, direction_row(t, point, a), bi,
+                          b ? negated(direction_row(t, point, *b)) : Vec3{});
+        }
         if (c.rolling_friction > 0)
-            add_rows(rolling_stiffness(c, rolling_radius), Row6{{0.0, 0.0, a.r, 0.0, 0.0, b ? -b->r : 0.0}}, sa, sb);
+            stiffness.add(rolling_stiffness(c, rolling_radius), a.index, Vec3{0.0, 0.0, a.r}, bi,
+                          Vec3{0.0, 0.0, b ? -b->r : 0.0});
+        stiffness.end_contact();
         if (c.damping_ratio > 0) {
-            if (damping_sums.empty()) damping_sums.assign(sums.size(), 0.0);
-            const double cd = 2.0 * c.damping_ratio * std::sqrt(m_eff * c.kn);
-            add_rows(cd, normal, &damping_sums[a.rows], b ? &damping_sums[b->rows] : nullptr);
+            if (damping.empty()) damping.emplace_back(bodies);
+            damping[0].add(2.0 * c.damping_ratio * std::sqrt(m_eff * c.kn), a.index, un, bi, vn);
+            damping[0].end_contact();
         }
     };
     for (const DiskPair& p : disk_pairs.pairs) {
@@ -111,41 +207,47 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
     for (const WallPair& p : wall_pairs.pairs) {
         const DiskKin& D = disks.kin[p.disk];
         const Wall& w = walls[p.wall];
-        const Vec2 q = closest_on_segment(w.a, w.b, {D.x, D.y});
-        const Vec2 delta = q - Vec2{D.x, D.y};
+        const Vec2 centre{D.x, D.y};
+        const Vec2 q = closest_on_segment(w.a, w.b, centre);
+        // At a joint of walls an end-point contact is the joined wall's alone,
+        // as in the contact kernel: counting it twice doubled its stiffness.
+        if (duplicate_at_joint(walls, p.wall, q, centre, D.r)) continue;
+        const Vec2 delta = q - centre;
         const ContactNormal cn = disk_wall_normal(w, delta, dot(delta, delta), D.r);
         const Vec2 nrm{cn.nx, cn.ny};
-        add_contact(materials.pair(D.mat, w.mat), nrm, q, body_of(disks, clumps, p.disk), nullptr, D.r, D.m);
+        // The kernel's contact point: the lever arm is r - overlap / 2.
+        const Vec2 point = centre + (D.r - 0.5 * (D.r - cn.d)) * nrm;
+        add_contact(materials.pair(D.mat, w.mat), nrm, point, body_of(disks, clumps, p.disk), nullptr, D.r, D.m);
     }
     StepBound out;
-    double omega2 = 0.0;
+    const auto [omega2_network, where] = stiffness.bound();
+    double omega2 = omega2_network;
+    out.limiting_body = where < n ? disks.id[where] : (where < bodies ? clumps.id[where - n] : 0);
     // Floor: every body as if touching one twin, so an isolated body still
     // gets a step that will not carry it through the skin in one jump.
-    auto consider = [&](std::size_t rows, double kn, double inv_mass, std::uint32_t id) {
-        const double row = std::max({sums[rows], sums[rows + 1], sums[rows + 2], 2.0 * kn * inv_mass});
-        if (row > omega2) {
-            omega2 = row;
-            out.limiting_body = id;
-        }
+    auto floor = [&](double kn, double inv_mass, std::uint32_t id) {
+        if (2.0 * kn * inv_mass > omega2) omega2 = 2.0 * kn * inv_mass, out.limiting_body = id;
     };
     for (std::size_t k = 0; k < n; ++k)
         if (disks.clump[k] == kNoClump)
-            consider(3 * k, materials.pair(disks.kin[k].mat, disks.kin[k].mat).kn, disks.inv_mass[k], disks.id[k]);
+            floor(materials.pair(disks.kin[k].mat, disks.kin[k].mat).kn, disks.inv_mass[k], disks.id[k]);
     for (std::size_t c = 0; c < clumps.size(); ++c) {
         const DiskKin& member = disks.kin[clumps.member_row[clumps.first[c]]];
-        consider(3 * (n + c), materials.pair(member.mat, member.mat).kn, clumps.inv_mass[c], clumps.id[c]);
+        floor(materials.pair(member.mat, member.mat).kn, clumps.inv_mass[c], clumps.id[c]);
     }
+    // Local damping's worst case (core/time_step.hpp): forces up to (1 + alpha) F.
+    const double damping_scale = 1.0 + local_damping;
+    omega2 *= damping_scale;
     out.omega_max = std::sqrt(omega2);
     // A dashpot shrinks the stable step of the central-difference scheme (dashpot
     // on the lagged half-step velocity) to (2/omega)(sqrt(1 + z^2) - z) for a mode
     // with damping ratio z, i.e. to 2 / (sqrt(omega^2 + c^2/4) + c/2) with
     // c = 2 z omega the mode's mass-normalised damping, decreasing in both omega
     // and c. The mode's z is not the contacts' z: a disk pressed between two
-    // damped walls has z sqrt(2). So c is bounded like omega^2, by Gershgorin's
-    // row sums of the dashpot matrix. (The contacts' largest z, used before,
-    // let that disk diverge at dt_safety 0.95.)
-    double cmax = 0.0;
-    for (double v : damping_sums) cmax = std::max(cmax, v);
+    // damped walls has z sqrt(2). So c is bounded like omega^2, by the same
+    // bound on the dashpot matrix. (The contacts' largest z, used before, let
+    // that disk diverge at dt_safety 0.95.)
+    const double cmax = damping.empty() ? 0.0 : damping_scale * damping[0].bound().first;
     out.critical_dt = omega2 > 0 ? 2.0 / (std::sqrt(omega2 + 0.25 * cmax * cmax) + 0.5 * cmax) : INFINITY;
     return out;
 }

@@ -1,10 +1,11 @@
 // The critical time step from the scene. The leapfrog scheme is stable while
 // dt < 2 / omega_max, where omega_max^2 is the largest eigenvalue of the
 // mass-normalised stiffness matrix of the contact network. We bound that
-// eigenvalue by Gershgorin's theorem (largest absolute row sum), assembling
-// the rows from every candidate pair of the Verlet list, not only the touching
-// ones: no pair outside the list can touch before the next rebuild, so the
-// bound holds until then. Translational (k_n, k_s) and rotational
+// eigenvalue by the block form of Gershgorin's theorem over the bodies' 3x3
+// blocks, with weights (core/time_step.cpp), assembling the matrix from every
+// candidate pair of the Verlet list, not only the touching ones: no pair
+// outside the list can touch before the next rebuild, so the bound holds
+// until then. Translational (k_n, k_s) and rotational
 // (k_s arm^2, and the rolling stiffness k_r) enter through the same rows.
 #pragma once
 
@@ -19,14 +20,25 @@
 namespace grainlab {
 
 struct StepBound {
-    double omega_max = 0.0;      // rad/s, upper bound
+    double omega_max = 0.0;      // rad/s, upper bound (times sqrt(1 + alpha) under local damping)
     double critical_dt = 0.0;    // 2 / omega_max, reduced for viscous damping
     std::uint32_t limiting_body = 0;
 };
 
 // For a clump, the rows are its centroid's: each member contact enters with
 // its arm r_c from the centroid, k_n (r_c x n)^2 + k_s (r_c x t)^2 + k_r.
+//
+// Cundall's local damping with coefficient alpha adds -alpha |F| sign(v) to
+// each component of each body's force: while a component decelerates its
+// body, the force is (1 + alpha) F. Frozen, that is M^-1 S K with S diagonal,
+// entries in [1 - alpha, 1 + alpha], whose eigenvalues are those of S^1/2 A
+// S^1/2 <= (1 + alpha) lambda_max(A); so omega^2 (and the dashpots' c, which
+// the damping scales alike) is bounded with that factor. Without it a disk
+// rolling on a floor under a torque diverged at 0.8 of the undamped step
+// limit with alpha 0.7 (tests/core/test_rolling.cpp): the scalar bound used
+// before was loose enough to hide this only where it was loose.
 StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const std::vector<Wall>& walls,
-                        const MaterialTable& materials, const DiskPairs& disk_pairs, const WallPairs& wall_pairs);
+                        const MaterialTable& materials, const DiskPairs& disk_pairs, const WallPairs& wall_pairs,
+                        double local_damping = 0.0);
 
 }  // namespace grainlab

@@ -22,9 +22,15 @@ add_executable(test_core
   test_tensor_measure.cpp
   test_threads.cpp
   test_time_step.cpp
+  test_time_step_bound.cpp
   test_validation.cpp
   test_wall_contact.cpp
 )
 target_link_libraries(test_core PRIVATE grainlab_core GTest::gtest_main grainlab_warnings)
 # The slowest tests take seconds, several times that under the sanitizers.
 gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# Eigen's AVX-512 reductions inline GCC 12's _mm512_extractf64x4_pd, whose
+# header initialises a variable with itself on purpose (`__Y = __Y`); GCC then
+# warns "may be used uninitialized" at -O2 with -march=native. False positive,
+# in the compiler's own header, for the dense eigensolver of this test only.
+set_source_files_properties(test_time_step_bound.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
