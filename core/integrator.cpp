@@ -127,13 +127,15 @@ struct DiskLeapfrog {
         Sums sums;
         std::size_t first = a.begin;
 #if defined(__AVX512F__)
-        if constexpr ((I & (kIEnergy | kIFixity | kIApplied)) == 0) {
+        if constexpr ((I & (kIFixity | kIApplied)) == 0) {
             const std::size_t blocks = (a.end - a.begin) / 8;
-            const avx512::Block b = avx512::advance_disks<(I & kIDamping) != 0, (I & kIGravity) != 0>(
-                kin, load, ref, angle, inv_mass, inv_inertia, a.begin, blocks, a.gravity, a.local_damping,
-                a.dt_velocity, a.dt);
+            const avx512::Block b =
+                avx512::advance_disks<(I & kIDamping) != 0, (I & kIGravity) != 0, (I & kIEnergy) != 0>(
+                    kin, load, ref, angle, inv_mass, inv_inertia, a.begin, blocks, a.gravity, a.local_damping,
+                    a.dt_velocity, a.dt);
             max_d2 = b.max_d2;
             poison = b.poison;
+            sums.ke = b.ke, sums.pe = b.pe, sums.damp = b.damp;
             first += 8 * blocks;   // the rest one by one below
         }
 #endif

@@ -1,5 +1,5 @@
-// The free-disk leapfrog eight disks at a time with AVX-512, for the plain
-// variants (no energy bookkeeping, held degrees of freedom or applied loads):
+// The free-disk leapfrog eight disks at a time with AVX-512, for the variants
+// without held degrees of freedom or applied loads (with or without energy):
 // the scalar loop spent ~70 instructions a disk, this ~15. Eight 64-byte
 // DiskKin records are one 8 x 8 block of doubles: transposed into a register
 // per field, advanced, transposed back. Same operations in the same order as
@@ -60,10 +60,15 @@ inline __m512d sign(__m512d v) {
 
 struct Block {
     double max_d2 = 0.0, poison = 0.0;
+    // Energy terms (with Energy), as the scalar loop's Sums: kinetic, gravity
+    // potential, local damping's work. Summed in eight lanes, so they differ
+    // from the scalar loop's sums in round-off (they enter no state).
+    double ke = 0.0, pe = 0.0, damp = 0.0;
 };
 
-// Advances free disks [begin, begin + 8 n). Damping and gravity as the flags say.
-template <bool Damping, bool Gravity>
+// Advances free disks [begin, begin + 8 n). Damping, gravity and the energy
+// bookkeeping as the flags say.
+template <bool Damping, bool Gravity, bool Energy>
 Block advance_disks(DiskKin* __restrict kin, Load* __restrict load, const Vec2* __restrict ref,
                     double* __restrict angle, const double* __restrict inv_mass,
                     const double* __restrict inv_inertia, std::size_t begin, std::size_t n, Vec2 gravity,
@@ -77,7 +82,7 @@ Block advance_disks(DiskKin* __restrict kin, Load* __restrict load, const Vec2* 
     const __m512i fy_a = _mm512_set_epi64(0, 0, 0, 13, 10, 7, 4, 1), fy_b = _mm512_set_epi64(14, 11, 8, 4, 3, 2, 1, 0);
     const __m512i t_a = _mm512_set_epi64(0, 0, 0, 14, 11, 8, 5, 2), t_b = _mm512_set_epi64(15, 12, 9, 4, 3, 2, 1, 0);
     const __m512i even = _mm512_set_epi64(14, 12, 10, 8, 6, 4, 2, 0), odd = _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1);
-    __m512d max_d2 = zero, poison = zero;
+    __m512d max_d2 = zero, poison = zero, ke = zero, pe = zero, damp = zero;
     for (std::size_t b = 0; b < n; ++b) {
         const std::size_t k = begin + 8 * b;
         double* rows = &kin[k].x;
@@ -95,6 +100,8 @@ Block advance_disks(DiskKin* __restrict kin, Load* __restrict load, const Vec2* 
         if constexpr (Gravity) {
             fx = _mm512_fmadd_pd(r[6], gx, fx);
             fy = _mm512_fmadd_pd(r[6], gy, fy);
+            if constexpr (Energy)   // pe -= m (g . x), before the move
+                pe = _mm512_fnmadd_pd(r[6], _mm512_fmadd_pd(gx, r[0], _mm512_mul_pd(gy, r[1])), pe);
         }
         __m512d dfx = zero, dfy = zero, dft = zero;
         if constexpr (Damping) {
@@ -103,9 +110,23 @@ Block advance_disks(DiskKin* __restrict kin, Load* __restrict load, const Vec2* 
             dft = _mm512_mul_pd(_mm512_mul_pd(neg_alpha, _mm512_abs_pd(ft)), sign(r[4]));
         }
         const __m512d im = _mm512_loadu_pd(inv_mass + k), ii = _mm512_loadu_pd(inv_inertia + k);
+        const __m512d vx = r[2], vy = r[3], w = r[4];
         r[2] = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_add_pd(fx, dfx), im), hv, r[2]);
         r[3] = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_add_pd(fy, dfy), im), hv, r[3]);
         r[4] = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_add_pd(ft, dft), ii), hv, r[4]);
+        if constexpr (Energy) {
+            // ke += (m (vx nvx + vy nvy) + I w nw) / 2, I = 1 / inv_inertia as in the scalar loop.
+            const __m512d lin = _mm512_fmadd_pd(vx, r[2], _mm512_mul_pd(vy, r[3]));
+            const __m512d rot = _mm512_div_pd(_mm512_mul_pd(w, r[4]), ii);
+            ke = _mm512_fmadd_pd(_mm512_set1_pd(0.5), _mm512_fmadd_pd(r[6], lin, rot), ke);
+            if constexpr (Damping) {
+                // damp -= hv (dfx (vx + nvx) + dfy (vy + nvy) + dft (w + nw)) / 2
+                const __m512d p = _mm512_fmadd_pd(
+                    dfx, _mm512_add_pd(vx, r[2]),
+                    _mm512_fmadd_pd(dfy, _mm512_add_pd(vy, r[3]), _mm512_mul_pd(dft, _mm512_add_pd(w, r[4]))));
+                damp = _mm512_fnmadd_pd(_mm512_mul_pd(_mm512_set1_pd(0.5), hv), p, damp);
+            }
+        }
         r[0] = _mm512_fmadd_pd(r[2], hx, r[0]);
         r[1] = _mm512_fmadd_pd(r[3], hx, r[1]);
         _mm512_storeu_pd(angle + k, _mm512_fmadd_pd(r[4], hx, _mm512_loadu_pd(angle + k)));
@@ -118,7 +139,13 @@ Block advance_disks(DiskKin* __restrict kin, Load* __restrict load, const Vec2* 
         transpose8(r);
         for (int q = 0; q < 8; ++q) _mm512_store_pd(rows + 8 * q, r[q]);
     }
-    return {_mm512_reduce_max_pd(max_d2), _mm512_reduce_add_pd(poison)};
+    Block out{_mm512_reduce_max_pd(max_d2), _mm512_reduce_add_pd(poison)};
+    if constexpr (Energy) {
+        out.ke = _mm512_reduce_add_pd(ke);
+        out.pe = _mm512_reduce_add_pd(pe);
+        out.damp = _mm512_reduce_add_pd(damp);
+    }
+    return out;
 }
 
 }  // namespace grainlab::avx512
