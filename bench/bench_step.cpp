@@ -66,9 +66,9 @@ void report(benchmark::State& state, const grainlab::Scene& s, std::uint64_t ste
     state.counters["broad_phase_share"] = (t1.broad_phase - t0.broad_phase) / total;
     state.counters["contact_share"] = (t1.contacts - t0.contacts) / total;
     state.counters["disks"] = double(s.disks().size());
-    // Pairs between the two parts of the decomposition: what part 0 does alone.
-    const auto groups = s.pair_groups();
-    state.counters["cross_pair_share"] = double(groups[0]) / double(std::max<std::size_t>(1, groups[0] + groups[1] + groups[2]));
+    // Pairs between parts of the decomposition: their second load is deferred.
+    const auto split = s.pair_split();
+    state.counters["cross_pair_share"] = double(split.cross) / double(std::max<std::size_t>(1, split.cross + split.own));
     state.counters["bytes_per_disk"] = double(grainlab::memory_use(s).total()) / double(s.disks().size());
     state.counters["steps_per_rebuild"] = double(steps) / double(std::max<std::uint64_t>(1, t1.rebuilds - t0.rebuilds));
 }

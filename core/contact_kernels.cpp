@@ -234,10 +234,10 @@ DiskContactFn disk_contact_kernel(unsigned effects, bool cross) {
 }
 WallContactFn wall_contact_kernel(unsigned effects) { return kWallKernels[effects & kContactMask]; }
 
-void apply_deferred(const DiskPairs& pairs, std::size_t begin, std::size_t end, const Load* deferred, Load* load) {
-    for (std::size_t k = begin; k < end; ++k) {
-        Load& l = load[pairs.pairs[k].j];
-        const Load& d = deferred[k - begin];
+void apply_deferred(const DeferredLoad* begin, const DeferredLoad* end, const Load* deferred, Load* load) {
+    for (const DeferredLoad* e = begin; e < end; ++e) {
+        Load& l = load[e->row];
+        const Load& d = deferred[e->slot];
         l.fx += d.fx;
         l.fy += d.fy;
         l.t += d.t;

@@ -28,9 +28,10 @@ struct ContactArgs {
     EnergyStep* energy;
 };
 
-// Pairs [begin, end) of the list. A cross kernel (pairs between the two parts,
-// core/thread_team.hpp) puts the second body's load into deferred[k - begin]
-// instead of load[j], for apply_deferred once the other part is done with it.
+// Pairs [begin, end) of the list. A cross kernel (pairs between two parts,
+// core/contacts.hpp PairOrder) puts the second body's load into
+// deferred[k - begin] instead of load[j], for apply_deferred once the part of
+// j is done with it.
 struct DiskContactArgs : ContactArgs {
     DiskPairs* pairs;
     std::size_t begin, end;
@@ -60,8 +61,13 @@ constexpr unsigned kContactEffectBits = 4;   // kFriction, kViscous, kTrackEnerg
 DiskContactFn disk_contact_kernel(unsigned effects, bool cross = false);
 WallContactFn wall_contact_kernel(unsigned effects);
 
-// load[j] += deferred[k - begin] for the pairs [begin, end) of a cross kernel.
-void apply_deferred(const DiskPairs& pairs, std::size_t begin, std::size_t end, const Load* deferred, Load* load);
+// A deferred load and the row it goes to.
+struct DeferredLoad {
+    std::uint32_t row, slot;
+};
+
+// load[d.row] += deferred[d.slot] for the entries [begin, end), in that order.
+void apply_deferred(const DeferredLoad* begin, const DeferredLoad* end, const Load* deferred, Load* load);
 
 // The shear update shared by both pair types: incremental spring, Coulomb cap.
 // The rolling torque follows the same elastic-perfectly-plastic law (spring

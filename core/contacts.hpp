@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <array>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace grainlab {
@@ -39,25 +40,51 @@ using WallPairs = PairSet<WallPair>;
 inline std::uint64_t key(const DiskPair& p) { return (std::uint64_t(p.i) << 32) | p.j; }
 inline std::uint64_t key(const WallPair& p) { return (std::uint64_t(p.wall) << 32) | p.disk; }
 
-// The stored order of the pairs, for the fixed two-part decomposition of the
-// contact stage (core/thread_team.hpp, kParts): rows [0, split) are part 0, the rest part 1.
-// Disk pairs come as [cross | part 0 | part 1] (cross: i in part 0, j in
-// part 1), each group by (i, j); wall pairs as [part 0 | part 1], each by
-// (wall, disk). A rank is that order as one integer (rows < 2^31).
+// The fixed decomposition of the step (core/stepper.cpp): the rows, in grid-cell
+// order (Scene::sort_by_cell), cut into kParts ranges of near-equal size,
+// whatever the number of threads. Every sum of the step is formed part by part
+// in one order, so results are bit-identical for any thread count.
+constexpr unsigned kParts = 16;
+
+// The stored order of the pairs for that decomposition. A disk pair belongs to
+// the part of its first body (i < j, so part(i) <= part(j)); it is a cross pair
+// when j lies in a later part, whose load it defers. Disk pairs come part by
+// part as [cross | own] (group 2 part, 2 part + 1), wall pairs part by part
+// (group = part of the disk), each group by key. A rank is that order.
 struct PairOrder {
-    std::uint32_t split = 0;
-    enum : std::uint64_t { kCross = 0, kPart0 = 1, kPart1 = 2 };
-    std::uint64_t group(const DiskPair& p) const { return p.j < split ? kPart0 : (p.i < split ? kCross : kPart1); }
-    std::uint64_t group(const WallPair& p) const { return p.disk < split ? 0 : 1; }
-    std::uint64_t rank(const DiskPair& p) const { return (group(p) << 62) | (std::uint64_t(p.i) << 31) | p.j; }
-    std::uint64_t rank(const WallPair& p) const { return (group(p) << 62) | key(p); }
+    PairOrder() = default;
+    explicit PairOrder(std::uint32_t row_count)
+        : rows(row_count), scale(row_count ? (std::uint64_t(kParts) << 32) / row_count : 0) {}
+
+    std::uint32_t rows = 0;
+    std::uint64_t scale = 0;   // part(r) = r * scale >> 32: a multiply, not a division, per pair
+
+    std::uint32_t part(std::uint32_t row) const { return static_cast<std::uint32_t>((row * scale) >> 32); }
+    // The first row of part p (rows for p = kParts): the least r with part(r) >= p.
+    std::uint32_t part_begin(unsigned p) const {
+        if (p >= kParts || scale == 0) return p == 0 ? 0 : rows;
+        return static_cast<std::uint32_t>(std::min<std::uint64_t>(((std::uint64_t(p) << 32) + scale - 1) / scale, rows));
+    }
+    std::uint64_t group(const DiskPair& p) const {
+        const std::uint32_t a = part(p.i);
+        return 2 * std::uint64_t(a) + (part(p.j) == a ? 1 : 0);
+    }
+    std::uint64_t group(const WallPair& p) const { return part(p.disk); }
+    template <typename Pair>
+    std::pair<std::uint64_t, std::uint64_t> rank(const Pair& p) const { return {group(p), key(p)}; }
 };
+
+// Groups of each pair type: disk pairs [cross | own] per part, wall pairs one per part.
+template <typename Pair>
+constexpr std::size_t kGroups = std::is_same_v<Pair, DiskPair> ? 2 * kParts : kParts;
+template <typename Pair>
+using GroupBounds = std::array<std::size_t, kGroups<Pair> + 1>;
 
 // Put pairs sorted by key (as the broad phase gives them) into `order`: a
 // stable pass into the groups, which keeps the key order inside each.
 template <typename Pair>
 void order_pairs(std::vector<Pair>& pairs, const PairOrder& order, std::vector<Pair>& scratch) {
-    std::array<std::size_t, 4> start{};
+    std::array<std::size_t, kGroups<Pair> + 1> start{};
     for (const Pair& p : pairs) ++start[order.group(p) + 1];
     for (std::size_t g = 1; g < start.size(); ++g) start[g] += start[g - 1];
     scratch.resize(pairs.size());
@@ -67,11 +94,12 @@ void order_pairs(std::vector<Pair>& pairs, const PairOrder& order, std::vector<P
 
 // Where each group of a pair list in `order` starts: [begin[g], begin[g + 1]).
 template <typename Pair>
-std::array<std::size_t, 4> group_bounds(const std::vector<Pair>& pairs, const PairOrder& order) {
-    std::array<std::size_t, 4> begin{};
-    for (std::uint64_t g = 0; g < 3; ++g)
+GroupBounds<Pair> group_bounds(const std::vector<Pair>& pairs, const PairOrder& order) {
+    GroupBounds<Pair> begin{};
+    for (std::uint64_t g = 0; g < kGroups<Pair>; ++g)
         begin[g + 1] = static_cast<std::size_t>(
-            std::partition_point(pairs.begin(), pairs.end(), [&](const Pair& p) { return order.group(p) <= g; }) -
+            std::partition_point(pairs.begin() + std::ptrdiff_t(begin[g]), pairs.end(),
+                                 [&](const Pair& p) { return order.group(p) <= g; }) -
             pairs.begin());
     return begin;
 }
@@ -85,7 +113,7 @@ void merge_state(PairSet<Pair>& old, std::vector<Pair>& fresh, const PairOrder& 
     std::vector<std::size_t> source(fresh.size(), npos);
     std::size_t o = 0;
     for (std::size_t n = 0; n < fresh.size(); ++n) {
-        const std::uint64_t k = order.rank(fresh[n]);
+        const auto k = order.rank(fresh[n]);
         while (o < old.pairs.size() && order.rank(old.pairs[o]) < k) ++o;
         if (o < old.pairs.size() && order.rank(old.pairs[o]) == k) source[n] = o;
     }
@@ -106,7 +134,7 @@ constexpr std::uint32_t kDroppedRow = 0xffffffffu;
 
 // Rows of disks changed (a removal, a re-sort): rewrite the pairs through
 // `new_row[old_row]` (kDroppedRow drops the pair) and put them in `order`.
-// Also the way to restore the order after the split moved (identity rows).
+// Also the way to restore the order after the part bounds moved (identity rows).
 template <typename Pair>
 void remap_rows(PairSet<Pair>& set, const std::vector<std::uint32_t>& new_row, const PairOrder& order);
 

@@ -37,7 +37,7 @@ MemoryUse memory_use(const Scene& s) {
                bytes(c.id, c.tmpl, c.fixity, c.scale, c.pos, c.vel, c.angle, c.w, c.rot, c.mass, c.inertia,
                      c.inv_mass, c.inv_inertia, c.applied, c.first, c.member_row, c.member_offset) +
                bytes(s.row_of_id_) + s.id_is_clump_.capacity() / 8;
-    m.pairs = pair_bytes(s.disk_pairs_) + pair_bytes(s.wall_pairs_) + bytes(s.deferred_);
+    m.pairs = pair_bytes(s.disk_pairs_) + pair_bytes(s.wall_pairs_) + bytes(s.deferred_, s.deferred_to_);
     m.pair_build = s.broad_.memory_bytes() +
                    bytes(s.fresh_disk_pairs_, s.scratch_disk_pairs_, s.fresh_wall_pairs_, s.scratch_wall_pairs_);
     return m;

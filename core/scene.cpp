@@ -15,7 +15,8 @@ void validate(const SceneSettings& s, const char* where) {
     require(std::isfinite(s.dt) && s.dt >= 0, where, "dt", ">= 0 (0 = automatic)", s.dt);
     require(s.dt_safety > 0 && s.dt_safety <= 1, where, "dt_safety", "in (0, 1]", s.dt_safety);
     require(std::isfinite(s.skin), where, "skin", "finite", s.skin);
-    require(s.threads == 1 || s.threads == 2, where, "threads", "1 or 2", s.threads);
+    require(s.threads >= 1 && s.threads <= ThreadTeam::kMaxThreads, where, "threads",
+            message("in [1, ", ThreadTeam::kMaxThreads, "]").c_str(), s.threads);
     if (s.domain) {
         const auto& d = *s.domain;
         require(d[2] > d[0], where, "domain xmax", message("> xmin = ", d[0]).c_str(), d[2]);
@@ -304,9 +305,10 @@ void Scene::place_members(std::size_t c) {
 void Scene::permute_rows(const std::vector<std::uint32_t>& order) {
     std::vector<std::uint32_t> new_row(disks_.size(), kDroppedRow);
     for (std::size_t k = 0; k < order.size(); ++k) new_row[order[k]] = static_cast<std::uint32_t>(k);
-    pair_order_ = PairOrder{static_cast<std::uint32_t>(order.size() / 2)};
+    pair_order_ = PairOrder(static_cast<std::uint32_t>(order.size()));
     remap_rows(disk_pairs_, new_row, pair_order_);
     remap_rows(wall_pairs_, new_row, pair_order_);
+    grouped_ = false;
     disks_.permute(order);
     for (std::uint32_t& r : clumps_.member_row) r = new_row[r];
     for (std::size_t k = 0; k < disks_.size(); ++k)

@@ -38,7 +38,8 @@ struct SceneSettings {
     double dt_safety = 0.8;      // automatic step = safety * critical (Gershgorin) bound
     double skin = -1.0;          // Verlet skin [m]; < 0: 0.2 x mean radius at the first step
     bool track_energy = false;
-    // 1 or 2. Results are bit-identical for either (core/thread_team.hpp).
+    // 1 .. ThreadTeam::kMaxThreads. Results are bit-identical for any count
+    // (core/thread_team.hpp).
     unsigned threads = 1;
     // Bodies must stay inside {xmin, ymin, xmax, ymax}; checked at each pair-list
     // build. Unset: the first build sets it to the scene's extent (bodies and
@@ -200,7 +201,7 @@ public:
     void set_gravity(Vec2 g);
     void set_local_damping(double alpha);
     void set_track_energy(bool on);
-    void set_threads(unsigned threads);   // 1 or 2
+    void set_threads(unsigned threads);   // 1 .. ThreadTeam::kMaxThreads
     // dt > 0: fixed step from the next step on; 0: automatic (safety x bound),
     // computed at the next step.
     void set_time_step(double dt, double safety);
@@ -219,10 +220,18 @@ public:
     const DiskPairs& disk_pairs() const { return disk_pairs_; }
     const WallPairs& wall_pairs() const { return wall_pairs_; }
     const StageTimes& stage_times() const { return times_; }
-    // Disk pairs between the two parts of the decomposition (core/contacts.hpp,
-    // PairOrder), and in each part: what the parallel contact stage splits.
-    std::array<std::size_t, 3> pair_groups() const {
-        return {disk_groups_[1] - disk_groups_[0], disk_groups_[2] - disk_groups_[1], disk_groups_[3] - disk_groups_[2]};
+    // Disk pairs between the parts of the decomposition (core/contacts.hpp,
+    // PairOrder; their second body's load is deferred) and inside a part.
+    struct PairSplit {
+        std::size_t cross = 0, own = 0;
+    };
+    PairSplit pair_split() const {
+        PairSplit split;
+        for (unsigned a = 0; a < kParts; ++a) {
+            split.cross += disk_groups_[2 * a + 1] - disk_groups_[2 * a];
+            split.own += disk_groups_[2 * a + 2] - disk_groups_[2 * a + 1];
+        }
+        return split;
     }
     unsigned effects() const;   // the Effect mask the next step will use (valid after a rebuild)
 
@@ -242,9 +251,9 @@ private:
     void check_domain();
     void begin_energy_tracking();
     void bound_groups();
-    void contact_stage(std::array<EnergyStep, kParts>& e, DiskContactFn disk, DiskContactFn cross,
-                       WallContactFn on_walls);
-    double integrate_stage(std::array<EnergyStep, kParts>& e, IntegrateFn loose, IntegrateFn rigid);
+    using PartEnergies = std::array<EnergyStep, kParts>;
+    void contact_stage(PartEnergies& e, DiskContactFn disk, DiskContactFn cross, WallContactFn on_walls);
+    double integrate_stage(PartEnergies& e, IntegrateFn loose, IntegrateFn rigid);
 
     SceneSettings settings_;
     MaterialTable materials_;
@@ -264,12 +273,19 @@ private:
     WallPairs wall_pairs_;
     std::vector<DiskPair> fresh_disk_pairs_, scratch_disk_pairs_;
     std::vector<WallPair> fresh_wall_pairs_, scratch_wall_pairs_;
-    // The two-part decomposition: the order the pair lists are stored in, and
-    // where their groups begin (PairOrder::kCross, kPart0, kPart1 for disk
-    // pairs; part 0, part 1 for wall pairs).
+    // The fixed decomposition (core/contacts.hpp, kParts): the order the pair
+    // lists are stored in, where their groups begin (disk pairs: cross, own
+    // per part; wall pairs: one per part), and the deferred loads of the cross
+    // pairs: part a's from slot cross_begin_[a] on, and the slots each part
+    // receives, deferred_to_[deferred_into_[b], deferred_into_[b + 1]).
     PairOrder pair_order_;
-    std::array<std::size_t, 4> disk_groups_{}, wall_groups_{};
-    std::vector<Load> deferred_;                            // second-body loads of cross pairs
+    GroupBounds<DiskPair> disk_groups_{};
+    GroupBounds<WallPair> wall_groups_{};
+    bool grouped_ = false;   // the bounds above belong to the stored lists
+    std::array<std::size_t, kParts> cross_begin_{};
+    std::vector<Load> deferred_;
+    std::vector<DeferredLoad> deferred_to_;
+    std::array<std::size_t, kParts + 1> deferred_into_{};
     std::array<std::vector<WallLoad>, kParts> wall_loads_;  // per part, per wall
     ThreadTeam team_;
     bool dirty_ = true;

@@ -118,10 +118,10 @@ void Scene::rebuild() {
     if (times_.rebuilds % kSortEvery == 0 || !partitioned_) sort_by_cell();
     free_disks_ = free_disks();
     broad_.build(disks_, walls_, skin_, fresh_disk_pairs_, fresh_wall_pairs_);
-    const PairOrder order{static_cast<std::uint32_t>(disks_.size() / 2)};
-    if (order.split != pair_order_.split) {
-        // Bodies were added since the last build: the split moved, and the
-        // stored lists must be in the new order before the merge.
+    const PairOrder order(static_cast<std::uint32_t>(disks_.size()));
+    if (order.rows != pair_order_.rows) {
+        // Bodies were added since the last build: the part bounds moved, and
+        // the stored lists must be in the new order before the merge.
         std::vector<std::uint32_t> same(disks_.size());
         for (std::size_t k = 0; k < same.size(); ++k) same[k] = static_cast<std::uint32_t>(k);
         remap_rows(disk_pairs_, same, order);
@@ -196,44 +196,75 @@ void Scene::advance_walls(EnergyStep& e) {
 }
 
 void Scene::bound_groups() {
-    pair_order_.split = static_cast<std::uint32_t>(disks_.size() / 2);
+    pair_order_ = PairOrder(static_cast<std::uint32_t>(disks_.size()));
     disk_groups_ = group_bounds(disk_pairs_.pairs, pair_order_);
     wall_groups_ = group_bounds(wall_pairs_.pairs, pair_order_);
-    deferred_.resize(disk_groups_[1] - disk_groups_[0]);
+    // The deferred slots: part a's cross pairs at [cross_begin_[a], ...), in
+    // pair order; and per receiving part, its slots in slot order.
+    std::size_t slots = 0;
+    for (unsigned a = 0; a < kParts; ++a) {
+        cross_begin_[a] = slots;
+        slots += disk_groups_[2 * a + 1] - disk_groups_[2 * a];
+    }
+    deferred_.resize(slots);
+    deferred_to_.resize(slots);
+    std::array<std::size_t, kParts + 1> start{};
+    auto for_each_slot = [&](auto visit) {
+        for (unsigned a = 0; a < kParts; ++a)
+            for (std::size_t k = disk_groups_[2 * a]; k < disk_groups_[2 * a + 1]; ++k)
+                visit(disk_pairs_.pairs[k].j, static_cast<std::uint32_t>(cross_begin_[a] + k - disk_groups_[2 * a]));
+    };
+    for_each_slot([&](std::uint32_t j, std::uint32_t) { ++start[pair_order_.part(j) + 1]; });
+    for (unsigned b = 0; b < kParts; ++b) start[b + 1] += start[b];
+    deferred_into_ = start;
+    for_each_slot([&](std::uint32_t j, std::uint32_t slot) { deferred_to_[start[pair_order_.part(j)]++] = {j, slot}; });
     for (auto& loads : wall_loads_) loads.resize(walls_.size());
+    grouped_ = true;
 }
 
-// Part 0: the cross pairs (second body deferred) first, then its own pairs
-// and wall pairs; part 1: its own pairs and wall pairs, then the deferred
-// loads onto its bodies, once part 0 is past the cross pairs (on one thread,
-// long since). Then the wall loads of part 0 + part 1.
-void Scene::contact_stage(std::array<EnergyStep, kParts>& e, DiskContactFn disk, DiskContactFn cross,
-                          WallContactFn on_walls) {
-    for (auto& loads : wall_loads_) std::fill(loads.begin(), loads.end(), WallLoad{});
-    std::atomic<bool> cross_done{false};
-    auto job = [&](unsigned part) {
+// Tasks [0, kParts): part a's contacts, its cross pairs putting their second
+// body's load into their deferred slots. Tasks [kParts, 2 kParts): the loads
+// deferred into part b, once the parts that defer into it (a <= b) are done.
+// Every body's load is thus summed in one order: its own part's pairs in list
+// order, then its deferred loads in slot order. Then the wall loads, part by part.
+void Scene::contact_stage(PartEnergies& e, DiskContactFn disk, DiskContactFn cross, WallContactFn on_walls) {
+    std::atomic<unsigned> contacts_done{0};   // bit a: part a's contacts are done
+    auto job = [&](unsigned task) {
+        if (task >= kParts) {
+            const unsigned b = task - kParts;
+            const unsigned needed = (2u << b) - 1;
+            wait_until([&] { return (contacts_done.load(std::memory_order_acquire) & needed) == needed; });
+            apply_deferred(deferred_to_.data() + deferred_into_[b], deferred_to_.data() + deferred_into_[b + 1],
+                           deferred_.data(), disks_.load.data());
+            return;
+        }
+        const unsigned a = task;
         const ContactArgs base{disks_.kin.data(), disks_.load.data(), materials_.pairs.data(),
-                               static_cast<unsigned>(materials_.size()), dt_, &e[part]};
-        if (part == 0) {
-            cross(DiskContactArgs{base, &disk_pairs_, disk_groups_[0], disk_groups_[1], deferred_.data()});
-            cross_done.store(true, std::memory_order_release);
-        }
-        disk(DiskContactArgs{base, &disk_pairs_, disk_groups_[part + 1], disk_groups_[part + 2], nullptr});
-        on_walls(WallContactArgs{base, &wall_pairs_, wall_groups_[part], wall_groups_[part + 1], &walls_,
-                                 wall_loads_[part].data()});
-        if (part == 1) {
-            while (!cross_done.load(std::memory_order_acquire)) pause_briefly();
-            apply_deferred(disk_pairs_, disk_groups_[0], disk_groups_[1], deferred_.data(), disks_.load.data());
-        }
+                               static_cast<unsigned>(materials_.size()), dt_, &e[a]};
+        const std::size_t cross_begin = disk_groups_[2 * a], own_begin = disk_groups_[2 * a + 1];
+        if (own_begin > cross_begin)
+            cross(DiskContactArgs{base, &disk_pairs_, cross_begin, own_begin, deferred_.data() + cross_begin_[a]});
+        disk(DiskContactArgs{base, &disk_pairs_, own_begin, disk_groups_[2 * a + 2], nullptr});
+        std::vector<WallLoad>& loads = wall_loads_[a];
+        std::fill(loads.begin(), loads.end(), WallLoad{});
+        on_walls(WallContactArgs{base, &wall_pairs_, wall_groups_[a], wall_groups_[a + 1], &walls_, loads.data()});
+        contacts_done.fetch_or(1u << a, std::memory_order_release);
     };
-    team_.run(job);
+    team_.run(job, 2 * kParts);
     for (std::size_t w = 0; w < walls_.size(); ++w) {
-        const WallLoad &l0 = wall_loads_[0][w], &l1 = wall_loads_[1][w];
+        WallLoad sum;
+        for (unsigned a = 0; a < kParts; ++a) {
+            const WallLoad& l = wall_loads_[a][w];
+            sum.force = sum.force + l.force;
+            sum.moment += l.moment;
+            sum.contacts += l.contacts;
+            sum.contact_stiffness += l.contact_stiffness;
+        }
         Wall& wall_w = walls_[w];
-        wall_w.force = l0.force + l1.force;
-        wall_w.moment = l0.moment + l1.moment;
-        wall_w.contacts = l0.contacts + l1.contacts;
-        wall_w.contact_stiffness = l0.contact_stiffness + l1.contact_stiffness;
+        wall_w.force = sum.force;
+        wall_w.moment = sum.moment;
+        wall_w.contacts = sum.contacts;
+        wall_w.contact_stiffness = sum.contact_stiffness;
     }
 }
 
@@ -241,30 +272,38 @@ namespace {
 // The larger of two squared displacements, NaN if either is (std::max drops
 // a NaN in its second argument).
 double worst(double a, double b) { return (a != a || b != b) ? NAN : std::max(a, b); }
+
+// Bound p of [0, n) cut into kParts ranges, on multiples of 8 (the vector
+// integrator's blocks) where n allows.
+std::size_t range_bound(std::size_t n, unsigned p, std::size_t align) {
+    const std::size_t even = (n * p) / kParts;
+    return std::min(n, (even + align - 1) / align * align);
+}
 }  // namespace
 
-// Each part advances half of the free disks and half of the clumps.
-double Scene::integrate_stage(std::array<EnergyStep, kParts>& e, IntegrateFn loose, IntegrateFn rigid) {
+// Part p advances its range of the free disks and its range of the clumps.
+double Scene::integrate_stage(PartEnergies& e, IntegrateFn loose, IntegrateFn rigid) {
     std::array<double, kParts> max_d2{};
-    auto job = [&](unsigned part) {
-        const std::size_t free_half = free_disks_ / 2, clump_half = clumps_.size() / 2;
-        IntegratorArgs args{&disks_, &clumps_, part == 0 ? 0 : free_half, part == 0 ? free_half : free_disks_,
-                            settings_.gravity, settings_.local_damping, 0.5 * (dt_prev_ + dt_), dt_, &e[part]};
-        max_d2[part] = loose(args);
+    auto job = [&](unsigned p) {
+        IntegratorArgs args{&disks_, &clumps_, range_bound(free_disks_, p, 8), range_bound(free_disks_, p + 1, 8),
+                            settings_.gravity, settings_.local_damping, 0.5 * (dt_prev_ + dt_), dt_, &e[p]};
+        max_d2[p] = loose(args);
         if (rigid) {
-            args.begin = part == 0 ? 0 : clump_half;
-            args.end = part == 0 ? clump_half : clumps_.size();
-            max_d2[part] = worst(max_d2[part], rigid(args));
+            args.begin = range_bound(clumps_.size(), p, 1);
+            args.end = range_bound(clumps_.size(), p + 1, 1);
+            max_d2[p] = worst(max_d2[p], rigid(args));
         }
     };
-    team_.run(job);
-    return worst(max_d2[0], max_d2[1]);
+    team_.run(job, kParts);
+    double all = 0.0;
+    for (double d2 : max_d2) all = worst(all, d2);
+    return all;
 }
 
 void Scene::step(std::uint64_t n) {
     if (n == 0) return;
     if (dirty_) rebuild();
-    bound_groups();
+    if (!grouped_ || wall_loads_[0].size() != walls_.size()) bound_groups();
     team_.reset(settings_.threads);
     const unsigned fx = effects();
     const DiskContactFn disk_kernel = disk_contact_kernel(fx);
@@ -277,13 +316,13 @@ void Scene::step(std::uint64_t n) {
         if (const int sig = stop_requested(stop_))
             throw Stopped(message("interrupted by signal ", sig, " at step ", step_count_));
         auto t = Clock::now();
-        std::array<EnergyStep, kParts> parts{};
+        PartEnergies parts{};
         contact_stage(parts, disk_kernel, cross_kernel, wall_kernel);
         times_.contacts += seconds_since(t);
 
         const double max_d2 = integrate_stage(parts, integrate_disks, integrate_clumps);
-        EnergyStep e = parts[0];
-        e += parts[1];
+        EnergyStep e;
+        for (const EnergyStep& part : parts) e += part;
         times_.integrate += seconds_since(t);
         if (!servos_.empty()) apply_servos(servos_, walls_, dt_);
         for (ShearCell& cell : shear_cells_) apply_shear_cell(cell, walls_, dt_);

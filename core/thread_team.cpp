@@ -3,6 +3,8 @@
 #include <chrono>
 #include <utility>
 
+#include "core/error.hpp"
+
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
 #define GRAINLAB_PAUSE() _mm_pause()
@@ -44,54 +46,74 @@ ThreadTeam& ThreadTeam::operator=(const ThreadTeam& other) {
 }
 
 void ThreadTeam::reset(unsigned threads) {
+    if (threads == 0 || threads > kMaxThreads)
+        throw InputError(message("threads must be in [1, ", kMaxThreads, "], got ", threads));
     if (threads == this->threads()) return;
     stop();
-    if (threads >= 2) {
-        quit_ = false;
-        const std::uint64_t first = start_.value() + 1;
-        worker_ = std::thread([this, first] { work(first); });
-    }
+    quit_.store(false, std::memory_order_relaxed);
+    const std::uint64_t first = start_.value() + 1;
+    for (unsigned k = 1; k < threads; ++k) workers_.emplace_back([this, first] { work(first); });
 }
 
 void ThreadTeam::stop() {
-    if (!worker_.joinable()) return;
-    quit_ = true;
+    if (workers_.empty()) return;
+    quit_.store(true, std::memory_order_relaxed);
     start_.post();
-    worker_.join();
+    for (std::thread& t : workers_) t.join();
+    workers_.clear();
 }
 
 void ThreadTeam::work(std::uint64_t first) {
-    for (std::uint64_t round = first;; ++round) {
-        start_.wait_for(round);
-        if (quit_) return;
-        try {
-            fn_(job_, 1);
-        } catch (...) {
-            error_ = std::current_exception();
-        }
-        done_.post();
+    for (std::uint64_t wake = first;;) {
+        start_.wait_for(wake);
+        if (quit_.load(std::memory_order_relaxed)) return;
+        // Posts it slept through are rounds already over: wait for the next one.
+        wake = start_.value() + 1;
+        take_tasks();
     }
 }
 
-void ThreadTeam::run_parts(PartFn fn, void* job) {
-    if (!worker_.joinable()) {
-        fn(job, 0);
-        fn(job, 1);
+// Takes and runs tasks of the current round until none is left. The job read
+// before the exchange belongs to the round the exchange confirms: the caller
+// publishes the next round's job only after every task of this one finished.
+void ThreadTeam::take_tasks() {
+    for (;;) {
+        std::uint64_t next = next_.load(std::memory_order_acquire);
+        const auto task = static_cast<unsigned>(next & 0xffffffffu);
+        if (task >= tasks_.load(std::memory_order_relaxed)) return;
+        const TaskFn fn = fn_.load(std::memory_order_relaxed);
+        void* job = job_.load(std::memory_order_relaxed);
+        if (!next_.compare_exchange_weak(next, next + 1, std::memory_order_acq_rel)) continue;
+        try {
+            fn(job, task);
+        } catch (...) {
+            std::lock_guard<std::mutex> lock(error_mutex_);
+            if (!error_) error_ = std::current_exception();
+        }
+        finished_.fetch_add(1, std::memory_order_release);
+    }
+}
+
+void ThreadTeam::run_tasks(TaskFn fn, void* job, unsigned tasks) {
+    if (workers_.empty()) {
+        for (unsigned t = 0; t < tasks; ++t) fn(job, t);
         return;
     }
-    fn_ = fn;
-    job_ = job;
-    const std::uint64_t round = done_.value() + 1;
+    ++round_;
+    fn_.store(fn, std::memory_order_relaxed);
+    job_.store(job, std::memory_order_relaxed);
+    tasks_.store(tasks, std::memory_order_relaxed);
+    finished_.store(0, std::memory_order_relaxed);
+    next_.store(round_ << 32, std::memory_order_release);
     start_.post();
-    std::exception_ptr mine;
-    try {
-        fn(job, 0);
-    } catch (...) {
-        mine = std::current_exception();
+    take_tasks();
+    wait_until([&] { return finished_.load(std::memory_order_acquire) == tasks; });
+    std::exception_ptr error;
+    {
+        std::lock_guard<std::mutex> lock(error_mutex_);
+        error = std::exchange(error_, nullptr);
     }
-    done_.wait_for(round);
-    if (mine) std::rethrow_exception(mine);
-    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+    if (error) std::rethrow_exception(error);
 }
 
 }  // namespace grainlab

@@ -1,10 +1,12 @@
-// The step's stages come in two fixed parts (core/contacts.hpp, PairOrder;
-// the integrator's halves), whatever the number of threads: one thread runs
-// part 0 then part 1, two threads run them at once. Every sum is formed in the
-// same order either way, so results are bit-identical for 1 and 2 threads.
+// A team of threads that runs the tasks of a stage, each task once, taken
+// dynamically from a shared counter (core/stepper.cpp: the step's fixed parts,
+// core/contacts.hpp kParts). Which thread runs a task never changes a result:
+// every task writes its own data and every sum over tasks is formed in task
+// order afterwards, so results are bit-identical for any thread count. A
+// descheduled thread holds up the stage by at most the task it has taken.
 //
-// Between stages the worker spins (a stage is shorter than a sleeping
-// thread's wake-up), and sleeps once it has waited 200 us (between calls of
+// Between stages a worker spins (a stage is shorter than a sleeping thread's
+// wake-up), and sleeps once it has waited 200 us (between calls of
 // Scene::step, during a long pair-list rebuild).
 #pragma once
 
@@ -14,13 +16,24 @@
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 namespace grainlab {
 
-constexpr unsigned kParts = 2;
-
 // A spin-wait pause (the CPU's hint that this is a spin loop).
 void pause_briefly();
+
+// Waits until done() holds: spins briefly, then yields the core, so that on an
+// oversubscribed machine the thread it waits for gets to run.
+template <typename Done>
+void wait_until(Done done) {
+    for (unsigned spins = 0; !done(); ++spins) {
+        if (spins < 4096)
+            pause_briefly();
+        else
+            std::this_thread::yield();
+    }
+}
 
 // A counter one thread advances and another waits on: spin, then block.
 class Signal {
@@ -37,31 +50,44 @@ private:
 
 class ThreadTeam {
 public:
+    static constexpr unsigned kMaxThreads = 64;
+
     explicit ThreadTeam(unsigned threads = 1) { reset(threads); }
     ThreadTeam(const ThreadTeam& other) : ThreadTeam(other.threads()) {}
     ThreadTeam& operator=(const ThreadTeam& other);
     ~ThreadTeam() { stop(); }
 
-    unsigned threads() const { return worker_.joinable() ? 2u : 1u; }
-    void reset(unsigned threads);   // 1 or 2
+    // The calling thread and threads - 1 workers.
+    unsigned threads() const { return static_cast<unsigned>(workers_.size()) + 1; }
+    void reset(unsigned threads);   // 1 .. kMaxThreads
 
-    // Calls job(0) and job(1) and returns when both have returned.
+    // Calls job(t) once for each t in [0, tasks), in increasing order of
+    // taking (a thread takes the lowest task not yet taken), and returns when
+    // all have returned. The first exception a task throws is rethrown here.
     template <typename Job>
-    void run(Job& job) {
-        run_parts([](void* j, unsigned part) { (*static_cast<Job*>(j))(part); }, &job);
+    void run(Job& job, unsigned tasks) {
+        run_tasks([](void* j, unsigned task) { (*static_cast<Job*>(j))(task); }, &job, tasks);
     }
 
 private:
-    using PartFn = void (*)(void*, unsigned);
-    void run_parts(PartFn fn, void* job);
+    using TaskFn = void (*)(void*, unsigned);
+    void run_tasks(TaskFn fn, void* job, unsigned tasks);
+    void take_tasks();
     void work(std::uint64_t first);
     void stop();
 
-    std::thread worker_;
-    Signal start_, done_;
-    PartFn fn_ = nullptr;
-    void* job_ = nullptr;
-    bool quit_ = false;
+    std::vector<std::thread> workers_;
+    Signal start_;
+    // (round << 32) | next task: a thread takes a task by advancing it, which
+    // fails once the round is over, so a late worker never runs a stale job.
+    std::atomic<std::uint64_t> next_{0};
+    std::atomic<TaskFn> fn_{nullptr};
+    std::atomic<void*> job_{nullptr};
+    std::atomic<unsigned> tasks_{0};
+    std::atomic<unsigned> finished_{0};
+    std::atomic<bool> quit_{false};
+    std::uint64_t round_ = 0;   // the caller's
+    std::mutex error_mutex_;
     std::exception_ptr error_;
 };
 

@@ -41,7 +41,7 @@ local p = grainlab.params{
     frames = 24,               -- VTK frames over the shear (0: the first and the last only)
     plot = true,               -- draw the PNG at the end
     consolidation_frames_every = 500,  -- steps between frames while consolidating (recipe "generation")
-    threads = 1,               -- 1 or 2: the same results bit for bit
+    threads = 1,               -- 1 to 64: the same results bit for bit
     ramp = 0,                  -- axial strain over which the platen speed ramps up linearly (0: abrupt start)
     tolerance = 0.02,          -- sigma_2 may leave the confining stress by this (relative) before a warning
 }

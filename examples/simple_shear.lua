@@ -36,7 +36,7 @@ local p = grainlab.params{
     out = "",                  -- default out/simple_shear-<family>
     frames = 24,               -- VTK frames over the shear (0: the first and the last only)
     plot = true,               -- draw the PNG at the end
-    threads = 1,               -- 1 or 2: the same results bit for bit
+    threads = 1,               -- 1 to 64: the same results bit for bit
 }
 if p.family ~= "disks" and p.family ~= "clumps" then
     error("family must be 'disks' or 'clumps', got '" .. p.family .. "'")

@@ -106,11 +106,13 @@ std::uint32_t material_arg(lua_State* L, Options& o, Session& s) {
     return handle_option(L, o, "material", kMaterialType, s);
 }
 
-// threads = 1 or 2 (results are the same bit for bit; 2 is faster on two free cores).
+// threads = 1 .. 64 (results are the same bit for bit for any count).
 unsigned thread_count(lua_State* L, Options& o, unsigned fallback) {
     if (!o.has("threads")) return fallback;
     const std::int64_t n = o.integer("threads");
-    if (n != 1 && n != 2) raise(L, o.where() + ": threads must be 1 or 2, got " + std::to_string(n));
+    if (n < 1 || n > ThreadTeam::kMaxThreads)
+        raise(L, o.where() + ": threads must be in [1, " + std::to_string(ThreadTeam::kMaxThreads) + "], got " +
+                     std::to_string(n));
     return static_cast<unsigned>(n);
 }
 
@@ -789,7 +791,7 @@ int scene_state_hash(lua_State* L) {
     return 1;
 }
 
-// scene:set{gravity = {gx, gy}, local_damping = a, track_energy = b, threads = 1 | 2}
+// scene:set{gravity = {gx, gy}, local_damping = a, track_energy = b, threads = n}
 int scene_set(lua_State* L) {
     Session& s = self(L, "scene:set");
     Options o(L, 2, "scene:set");

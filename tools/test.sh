@@ -5,7 +5,7 @@
 #                            every test (build-sanitize/)
 #   tools/test.sh portable   Release for baseline x86-64 (no -march=native), every test (build-portable/):
 #                            what another CPU runs, with its own reference hash class
-#   tools/test.sh tsan       ThreadSanitizer, the tests that run two threads (the tsan preset, build-tsan/)
+#   tools/test.sh tsan       ThreadSanitizer, the tests that run several threads (the tsan preset, build-tsan/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:-release}

@@ -1,13 +1,18 @@
-// One thread or two: the same bits. The step is split into two fixed parts
-// (core/thread_team.hpp) whatever the thread count, so every force and energy
-// sum is formed in the same order; these scenes check the whole state hash
-// and the energy ledger for 1 and 2 threads, with every effect that has a
-// per-part sum: friction, rolling, viscous and local damping, gravity, energy
-// tracking, servo-driven walls, clumps among free disks, and a removal and an
-// addition of bodies mid-run (which move the split between the parts).
+// Any thread count: the same bits. The step is split into fixed parts
+// (core/contacts.hpp, kParts) whatever the thread count, so every force and
+// energy sum is formed in the same order; these scenes check the whole state
+// hash and the energy ledger for 1 to 4 threads (more threads than this
+// machine's cores too), with every effect that has a per-part sum: friction,
+// rolling, viscous and local damping, gravity, energy tracking, servo-driven
+// walls, clumps among free disks, and a removal and an addition of bodies
+// mid-run (which move the bounds between the parts).
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <cmath>
 #include <cstring>
+#include <stdexcept>
+#include <vector>
 
 #include "core/clump_template.hpp"
 #include "core/error.hpp"
@@ -53,11 +58,10 @@ TEST(Threads, PourIsBitIdenticalOnOneAndTwoThreads) {
         two.step(500);
         ASSERT_EQ(state_hash(one), state_hash(two)) << "after " << one.steps() << " steps";
     }
-    // The decomposition was exercised: pairs in both parts and across them.
-    const auto groups = two.pair_groups();
-    EXPECT_GT(groups[0], 0u);
-    EXPECT_GT(groups[1], 0u);
-    EXPECT_GT(groups[2], 0u);
+    // The decomposition was exercised: pairs inside parts and across them.
+    const auto split = two.pair_split();
+    EXPECT_GT(split.cross, 0u);
+    EXPECT_GT(split.own, 0u);
     ASSERT_GT(one.energy().friction, 0.0);
     ASSERT_GT(one.energy().rolling + one.energy().viscous_damping, 0.0);
     expect_same_ledger(one.energy(), two.energy());
@@ -122,8 +126,71 @@ TEST(Threads, ClumpBedWithServoAndBodyChangesIsBitIdentical) {
     }
     EXPECT_EQ(state_hash(one), state_hash(two));
     EXPECT_GT(one.clumps().size(), 0u);
-    EXPECT_GT(one.pair_groups()[0], 0u);
+    EXPECT_GT(one.pair_split().cross, 0u);
     expect_same_ledger(one.energy(), two.energy());
+}
+
+// A jostling bed: a lattice of slightly overlapping frictional disks with
+// rolling resistance, moving and spinning at random, in a box of walls, with
+// binary clumps thrown down onto it from the space above.
+Scene jostling_bed(unsigned threads) {
+    SceneSettings set;
+    set.gravity = {0.0, -9.81};
+    set.track_energy = true;
+    set.threads = threads;
+    Material m;
+    m.friction = 0.5;
+    m.rolling_friction = 0.1;
+    m.damping_ratio = 0.9;   // the clumps land instead of bouncing off
+    LatticeDef lattice;
+    lattice.nx = 24;
+    lattice.ny = 16;
+    lattice.spacing = 2e-3;
+    lattice.overlap = 0.0;
+    lattice.jitter = 0.0;
+    lattice.speed = 0.005;
+    lattice.spin = 20.0;
+    const std::vector<DiskDef> disks = lattice_disks(lattice);
+    Rect box = outline(disks);
+    const double bed_top = box.ymax;
+    box.ymax += 3e-3;   // room for the clumps
+    Scene s = build_scene(set, {m}, disks, box_walls(shrunk(box, 2e-6), 2e-3, 0));
+    FillDef f;
+    f.xmin = box.xmin;
+    f.xmax = box.xmax;
+    f.ymin = bed_top;
+    f.ymax = box.ymax;
+    f.count = 16;
+    f.rmin = 0.8e-3;
+    f.rmax = 1.0e-3;
+    f.seed = 3;
+    f.clump_template = s.add_clump_template(binary_clump_template(1.1));
+    for (std::uint32_t id : fill_disks(s, f)) s.set_clump_velocity(id, {0.0, -2.0}, 0.0);
+    return s;
+}
+
+// The state hash after 400 steps of the jostling bed for 1, 2, 3 and 4
+// threads (on this 2-core machine 3 and 4 are oversubscribed).
+TEST(Threads, StateHashIsTheSameForOneToFourThreads) {
+    std::vector<std::uint64_t> hashes;
+    for (unsigned threads = 1; threads <= 4; ++threads) {
+        Scene s = jostling_bed(threads);
+        s.step(1500);
+        hashes.push_back(state_hash(s));
+        if (threads > 1) continue;
+        // What the hash covers is busy: contacts inside and across parts,
+        // against walls, slipping and rolling, and clumps that hit the bed.
+        const ContactCounts counts = s.contact_counts();
+        EXPECT_GT(counts.disk_disk, 300u);
+        EXPECT_GT(counts.disk_wall, 10u);
+        EXPECT_GT(s.pair_split().cross, 50u);
+        EXPECT_GT(s.energy().friction, 0.0);
+        EXPECT_GT(s.energy().rolling, 0.0);
+        // Every clump has landed: thrown at 2 m/s, it is slower than 1 m/s.
+        ASSERT_EQ(s.clumps().size(), 16u);
+        for (const Vec2& v : s.clumps().vel) EXPECT_LT(norm(v), 1.0);
+    }
+    for (unsigned k = 1; k < hashes.size(); ++k) EXPECT_EQ(hashes[0], hashes[k]) << k + 1 << " threads";
 }
 
 TEST(Threads, SwitchingThreadCountMidRunChangesNothing) {
@@ -132,16 +199,41 @@ TEST(Threads, SwitchingThreadCountMidRunChangesNothing) {
     switched.step(1000);
     switched.set_threads(2);
     switched.step(1000);
-    Scene copy = switched;   // a copy has its own worker
+    Scene copy = switched;   // a copy has its own workers
+    copy.set_threads(3);
+    copy.step(500);
     copy.set_threads(1);
-    copy.step(1000);
+    copy.step(500);
     EXPECT_EQ(state_hash(steady), state_hash(copy));
 }
 
-TEST(Threads, OnlyOneOrTwo) {
+TEST(Threads, CountFromOneToTheCap) {
     Scene s;
     EXPECT_THROW(s.set_threads(0), InputError);
-    EXPECT_THROW(s.set_threads(3), InputError);
+    EXPECT_THROW(s.set_threads(ThreadTeam::kMaxThreads + 1), InputError);
+    s.set_threads(ThreadTeam::kMaxThreads);
+    EXPECT_EQ(s.settings().threads, ThreadTeam::kMaxThreads);
+}
+
+// The team itself: every task runs exactly once, on whichever thread, for
+// more tasks and threads than cores, round after round; a task's exception
+// reaches the caller, and the team goes on working after it.
+TEST(Threads, TeamRunsEveryTaskOnceAndPassesErrorsOn) {
+    ThreadTeam team(5);
+    std::vector<std::atomic<int>> runs(37);
+    for (int round = 0; round < 200; ++round) {
+        auto job = [&](unsigned t) { runs[t].fetch_add(1, std::memory_order_relaxed); };
+        team.run(job, static_cast<unsigned>(runs.size()));
+    }
+    for (const auto& r : runs) EXPECT_EQ(r.load(), 200);
+    auto failing = [](unsigned t) {
+        if (t == 3) throw std::runtime_error("task 3");
+    };
+    EXPECT_THROW(team.run(failing, 8), std::runtime_error);
+    std::atomic<unsigned> sum{0};
+    auto add = [&](unsigned t) { sum.fetch_add(t); };
+    team.run(add, 10);
+    EXPECT_EQ(sum.load(), 45u);
 }
 
 }  // namespace
