@@ -363,7 +363,12 @@ void soft_walls(double ratio, const char* label) {
     }
     stop_step = s.steps();
     s.set_wall_motion(walls.top, wall_velocity({0.0, 0.0}));
-    for (int c = 0; c < 400 && w.non_finite + w.outside == 0; ++c) {
+    // Settle until at rest for the balance below: fb - ft - W is the rate of
+    // change of the bodies' momentum, and a body of ~5 mg ringing on a contact
+    // (w ~ sqrt(k/m) ~ 1e5/s) with kinetic energy E carries a force of ~w
+    // sqrt(2 m E), under 1e-3 W only for E < ~1e-13 J. 4e4 steps do it for
+    // most histories; some (another summation order) ring on for longer.
+    for (int c = 0; (c < 400 || (c < 4000 && s.energy().kinetic > 1e-13)) && w.non_finite + w.outside == 0; ++c) {
         s.step(100);
         w.sample(s, box, e0 + s.energy().supplied());
     }
