@@ -261,7 +261,7 @@ TEST(HardCase, StiffRollingSpringsOnSmallDisksStayBounded) {
     // A rattler keeps its speed between the rare collisions with its cage,
     // where the local damping acts: relax on until it has been caught (the
     // kicks bring ~5e-5 J; the assert below wants under 1e-3 of that).
-    for (int k = 0; k < 10 && kinetic_energy(s) > 1e-8; ++k) s.step(10000);
+    for (int k = 0; k < 40 && kinetic_energy(s) > 1e-8; ++k) s.step(10000);
     const double ke_relaxed = kinetic_energy(s);
     // The test: undamped, kicked.
     s.set_local_damping(0.0);
