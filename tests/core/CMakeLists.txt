@@ -31,6 +31,8 @@ target_link_libraries(test_core PRIVATE grainlab_core GTest::gtest_main grainlab
 gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 # Eigen's AVX-512 reductions inline GCC 12's _mm512_extractf64x4_pd, whose
 # header initialises a variable with itself on purpose (`__Y = __Y`); GCC then
-# warns "may be used uninitialized" at -O2 with -march=native. False positive,
-# in the compiler's own header, for the dense eigensolver of this test only.
-set_source_files_properties(test_time_step_bound.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# warns "may be used uninitialized" at -O2 with -march=native ("is used
+# uninitialized" in the sanitizer build). False positive, in the compiler's
+# own header (core/integrator_avx512.hpp suppresses the same two), for the
+# dense eigensolver of this test only.
+set_source_files_properties(test_time_step_bound.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-uninitialized")
