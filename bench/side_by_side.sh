@@ -46,11 +46,13 @@ cases=()
 if has grainlab; then
   for r in 0 1; do for t in 1 2; do cases+=("grainlab|$r|$t"); done; done
 fi
+ranks="1 2"
+command -v mpirun > /dev/null || ranks=1
 if has lammps && command -v lmp > /dev/null; then
-  for m in hooke granular rolling; do for t in 1 2; do cases+=("lammps|$m|$t"); done; done
+  for m in hooke granular rolling; do for t in $ranks; do cases+=("lammps|$m|$t"); done; done
 fi
 if has liggghts && command -v liggghts > /dev/null; then
-  for r in 0 1; do for t in 1 2; do cases+=("liggghts|$r|$t"); done; done
+  for r in 0 1; do for t in $ranks; do cases+=("liggghts|$r|$t"); done; done
 fi
 
 # The established codes' log: contacts0 / contacts lines and the last "Loop time" (the timed run).
