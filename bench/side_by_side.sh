@@ -14,15 +14,17 @@
 #   apt-get install lammps liggghts      (LAMMPS 29 Sep 2021, LIGGGHTS 3.8.0, Open MPI)
 # A code that is not installed is skipped, and the script says so.
 #   bench/side_by_side.sh [repeats=3] [steps=20000] [warmup=1000] [codes=grainlab,lammps,liggghts]
-#                         [out=bench/results/side_by_side.csv] [rewrite=1: make the packing anew]
+#                         [threads=1,2] [out=bench/results/side_by_side.csv] [rewrite=1: make the packing anew]
 # BENCH_SIDE_BY_SIDE=/path/to/bench_side_by_side runs another grainlab build
 # (e.g. an older one) on the same file. About 10 minutes on 2 quiet cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repeats=3 steps=20000 warmup=1000 codes=grainlab,lammps,liggghts out=bench/results/side_by_side.csv rewrite=0
+threads="1 2"
 for kv in "$@"; do
   case "$kv" in
     repeats=*|steps=*|warmup=*|codes=*|out=*|rewrite=*) declare "$kv" ;;
+    threads=*) threads=${kv#threads=}; threads=${threads//,/ } ;;
     *) echo "side_by_side.sh: unknown argument $kv" >&2; exit 2 ;;
   esac
 done
@@ -44,10 +46,10 @@ if { has lammps || has liggghts; } && ! command -v mpirun > /dev/null; then miss
 # Cases: label|command. Each prints one line "code model threads mass dd0 w0 dd w seconds".
 cases=()
 if has grainlab; then
-  for r in 0 1; do for t in 1 2; do cases+=("grainlab|$r|$t"); done; done
+  for r in 0 1; do for t in $threads; do cases+=("grainlab|$r|$t"); done; done
 fi
-ranks="1 2"
-command -v mpirun > /dev/null || ranks=1
+ranks=$threads
+command -v mpirun > /dev/null || ranks=${threads//2/}
 if has lammps && command -v lmp > /dev/null; then
   for m in hooke granular rolling; do for t in $ranks; do cases+=("lammps|$m|$t"); done; done
 fi
