@@ -11,3 +11,7 @@ target_link_libraries(bench_step PRIVATE grainlab_bench_scenes benchmark::benchm
 
 add_executable(bench_side_by_side side_by_side.cpp)
 target_link_libraries(bench_side_by_side PRIVATE grainlab_bench_scenes grainlab_warnings)
+
+# 1 and 2 threads, quiet and beside a busy core (helper `threads`).
+add_executable(bench_threads bench_threads.cpp)
+target_link_libraries(bench_threads PRIVATE grainlab_bench_scenes benchmark::benchmark grainlab_warnings)

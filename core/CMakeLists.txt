@@ -23,6 +23,7 @@ add_library(grainlab_core STATIC
   state_hash.cpp
   stepper.cpp
   tensor2.cpp
+  thread_governor.cpp
   thread_team.cpp
   time_step.cpp
   wall.cpp

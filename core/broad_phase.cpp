@@ -115,19 +115,13 @@ std::vector<std::uint32_t> BroadPhase::spatial_order(const DiskStore& disks, dou
     return order;
 }
 
-void BroadPhase::build(const DiskStore& disks, const std::vector<Wall>& walls, double skin,
-                       std::vector<DiskPair>& disk_pairs, std::vector<WallPair>& wall_pairs) {
-    const std::size_t n = disks.size();
-    double rmax = 0.0;
-    for (const DiskKin& d : disks.kin) rmax = std::max(rmax, d.r);
-    bin(disks, cell_size(disks, skin));
-
-    disk_pairs.clear();
-    for (std::size_t i = 0; i < n; ++i) {
+void BroadPhase::find_disk_pairs(const DiskStore& disks, double skin, std::size_t begin, std::size_t end,
+                                 std::vector<DiskPair>& out) const {
+    for (std::size_t i = begin; i < end; ++i) {
         const DiskKin& a = disks.kin[i];
         const std::int64_t c = cell_of_disk_[i];
         const std::int64_t cx = c % nx_, cy = c / nx_;
-        const std::size_t first = disk_pairs.size();
+        const std::size_t first = out.size();
         for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1); ++y) {
             for (std::int64_t x = std::max<std::int64_t>(cx - 1, 0); x <= std::min(cx + 1, nx_ - 1); ++x) {
                 const auto cc = static_cast<std::size_t>(y * nx_ + x);
@@ -138,15 +132,34 @@ void BroadPhase::build(const DiskStore& disks, const std::vector<Wall>& walls, d
                     if (disks.clump[i] != 0xffffffffu && disks.clump[i] == disks.clump[j]) continue;
                     const DiskKin& b = disks.kin[j];
                     const double dx = b.x - a.x, dy = b.y - a.y, reach = a.r + b.r + skin;
-                    if (dx * dx + dy * dy < reach * reach)
-                        disk_pairs.push_back({static_cast<std::uint32_t>(i), j});
+                    if (dx * dx + dy * dy < reach * reach) out.push_back({static_cast<std::uint32_t>(i), j});
                 }
             }
         }
         // Cells are visited out of row order: sort this disk's few partners so
         // the whole list is sorted by (i, j) for the state merge.
-        std::sort(disk_pairs.begin() + static_cast<std::ptrdiff_t>(first), disk_pairs.end(),
+        std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
                   [](const DiskPair& p, const DiskPair& q) { return p.j < q.j; });
+    }
+}
+
+void BroadPhase::build(const DiskStore& disks, const std::vector<Wall>& walls, double skin,
+                       std::vector<DiskPair>& disk_pairs, std::vector<WallPair>& wall_pairs, ThreadTeam* team) {
+    const std::size_t n = disks.size();
+    double rmax = 0.0;
+    for (const DiskKin& d : disks.kin) rmax = std::max(rmax, d.r);
+    bin(disks, cell_size(disks, skin));
+
+    disk_pairs.clear();
+    if (!team || team->active() == 1) {
+        find_disk_pairs(disks, skin, 0, n, disk_pairs);
+    } else {
+        auto job = [&](unsigned part) {
+            found_[part].clear();
+            find_disk_pairs(disks, skin, n * part / kParts, n * (part + 1) / kParts, found_[part]);
+        };
+        team->run(job, kParts);
+        for (const auto& found : found_) disk_pairs.insert(disk_pairs.end(), found.begin(), found.end());
     }
 
     wall_pairs.clear();

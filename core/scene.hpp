@@ -25,6 +25,7 @@
 #include "core/servo.hpp"
 #include "core/shear_cell.hpp"
 #include "core/stop_flag.hpp"
+#include "core/thread_governor.hpp"
 #include "core/thread_team.hpp"
 #include "core/time_step.hpp"
 #include "core/wall.hpp"
@@ -110,6 +111,7 @@ struct ContactCounts {
 struct StageTimes {
     double broad_phase = 0, contacts = 0, integrate = 0, walls = 0;
     std::uint64_t rebuilds = 0;
+    std::uint64_t threads = 0;   // threads used, summed over the steps (/ steps: the mean)
 };
 
 class Scene {
@@ -202,6 +204,10 @@ public:
     void set_local_damping(double alpha);
     void set_track_energy(bool on);
     void set_threads(unsigned threads);   // 1 .. ThreadTeam::kMaxThreads
+    // On (the default): a step uses as many of the threads as pay on this
+    // machine now (core/thread_governor.hpp; the results are the same bits).
+    // Off: always all of them (the thread-count tests, the benchmarks of one count).
+    void set_adaptive_threads(bool on) { adaptive_threads_ = on; }
     // dt > 0: fixed step from the next step on; 0: automatic (safety x bound),
     // computed at the next step.
     void set_time_step(double dt, double safety);
@@ -288,6 +294,8 @@ private:
     std::array<std::size_t, kParts + 1> deferred_into_{};
     std::array<std::vector<WallLoad>, kParts> wall_loads_;  // per part, per wall
     ThreadTeam team_;
+    ThreadGovernor governor_;
+    bool adaptive_threads_ = true;
     bool dirty_ = true;
     bool energy_started_ = false;
     bool any_fixed_ = false;   // refreshed by rebuild(), which any change of fixity triggers

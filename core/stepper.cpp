@@ -117,7 +117,7 @@ void Scene::rebuild() {
     if (skin_ <= 0.0) skin_ = settings_.skin > 0 ? settings_.skin : 0.2 * mean_radius(disks_);
     if (times_.rebuilds % kSortEvery == 0 || !partitioned_) sort_by_cell();
     free_disks_ = free_disks();
-    broad_.build(disks_, walls_, skin_, fresh_disk_pairs_, fresh_wall_pairs_);
+    broad_.build(disks_, walls_, skin_, fresh_disk_pairs_, fresh_wall_pairs_, &team_);
     const PairOrder order(static_cast<std::uint32_t>(disks_.size()));
     if (order.rows != pair_order_.rows) {
         // Bodies were added since the last build: the part bounds moved, and
@@ -305,6 +305,7 @@ void Scene::step(std::uint64_t n) {
     if (dirty_) rebuild();
     if (!grouped_ || wall_loads_[0].size() != walls_.size()) bound_groups();
     team_.reset(settings_.threads);
+    governor_.reset(settings_.threads);
     const unsigned fx = effects();
     const DiskContactFn disk_kernel = disk_contact_kernel(fx);
     const DiskContactFn cross_kernel = disk_contact_kernel(fx, true);
@@ -315,15 +316,20 @@ void Scene::step(std::uint64_t n) {
     for (std::uint64_t s = 0; s < n; ++s) {
         if (const int sig = stop_requested(stop_))
             throw Stopped(message("interrupted by signal ", sig, " at step ", step_count_));
+        team_.set_active(adaptive_threads_ ? governor_.threads() : team_.threads());
         auto t = Clock::now();
         PartEnergies parts{};
         contact_stage(parts, disk_kernel, cross_kernel, wall_kernel);
-        times_.contacts += seconds_since(t);
+        const double contacts = seconds_since(t);
+        times_.contacts += contacts;
 
         const double max_d2 = integrate_stage(parts, integrate_disks, integrate_clumps);
+        const double integrate = seconds_since(t);
+        governor_.record(contacts + integrate);
+        times_.threads += team_.active();
         EnergyStep e;
         for (const EnergyStep& part : parts) e += part;
-        times_.integrate += seconds_since(t);
+        times_.integrate += integrate;
         if (!servos_.empty()) apply_servos(servos_, walls_, dt_);
         for (ShearCell& cell : shear_cells_) apply_shear_cell(cell, walls_, dt_);
         advance_walls(e);

@@ -1,5 +1,6 @@
 #include "core/thread_team.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <utility>
 
@@ -52,8 +53,11 @@ void ThreadTeam::reset(unsigned threads) {
     stop();
     quit_.store(false, std::memory_order_relaxed);
     const std::uint64_t first = start_.value() + 1;
-    for (unsigned k = 1; k < threads; ++k) workers_.emplace_back([this, first] { work(first); });
+    for (unsigned k = 1; k < threads; ++k) workers_.emplace_back([this, k, first] { work(k, first); });
+    active_.store(threads, std::memory_order_relaxed);
 }
+
+void ThreadTeam::set_active(unsigned active) { active_.store(std::clamp(active, 1u, threads()), std::memory_order_relaxed); }
 
 void ThreadTeam::stop() {
     if (workers_.empty()) return;
@@ -63,13 +67,13 @@ void ThreadTeam::stop() {
     workers_.clear();
 }
 
-void ThreadTeam::work(std::uint64_t first) {
+void ThreadTeam::work(unsigned index, std::uint64_t first) {
     for (std::uint64_t wake = first;;) {
         start_.wait_for(wake);
         if (quit_.load(std::memory_order_relaxed)) return;
         // Posts it slept through are rounds already over: wait for the next one.
         wake = start_.value() + 1;
-        take_tasks();
+        if (index < active_.load(std::memory_order_relaxed)) take_tasks();
     }
 }
 
@@ -95,7 +99,7 @@ void ThreadTeam::take_tasks() {
 }
 
 void ThreadTeam::run_tasks(TaskFn fn, void* job, unsigned tasks) {
-    if (workers_.empty()) {
+    if (workers_.empty() || active() == 1) {
         for (unsigned t = 0; t < tasks; ++t) fn(job, t);
         return;
     }

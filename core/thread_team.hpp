@@ -59,7 +59,11 @@ public:
 
     // The calling thread and threads - 1 workers.
     unsigned threads() const { return static_cast<unsigned>(workers_.size()) + 1; }
-    void reset(unsigned threads);   // 1 .. kMaxThreads
+    void reset(unsigned threads);   // 1 .. kMaxThreads; all of them active
+    // How many of them take tasks from the next run on (1 .. threads()): the
+    // others stay idle (and go to sleep). Results do not depend on it.
+    void set_active(unsigned active);
+    unsigned active() const { return active_.load(std::memory_order_relaxed); }
 
     // Calls job(t) once for each t in [0, tasks), in increasing order of
     // taking (a thread takes the lowest task not yet taken), and returns when
@@ -73,7 +77,7 @@ private:
     using TaskFn = void (*)(void*, unsigned);
     void run_tasks(TaskFn fn, void* job, unsigned tasks);
     void take_tasks();
-    void work(std::uint64_t first);
+    void work(unsigned index, std::uint64_t first);
     void stop();
 
     std::vector<std::thread> workers_;
@@ -86,6 +90,7 @@ private:
     std::atomic<unsigned> tasks_{0};
     std::atomic<unsigned> finished_{0};
     std::atomic<bool> quit_{false};
+    std::atomic<unsigned> active_{1};
     std::uint64_t round_ = 0;   // the caller's
     std::mutex error_mutex_;
     std::exception_ptr error_;

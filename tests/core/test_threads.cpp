@@ -18,6 +18,7 @@
 #include "core/error.hpp"
 #include "core/fill.hpp"
 #include "core/state_hash.hpp"
+#include "core/thread_governor.hpp"
 #include "scenes.hpp"
 
 namespace grainlab::testing {
@@ -48,6 +49,7 @@ Scene pour(unsigned threads) {
     disk.rolling_friction = 0.1;
     Scene s = gas_box(set, disk, Material{}, 200, 1.0, 21);
     s.set_wall_motion(3, wall_velocity({0.0, -0.2}));
+    s.set_adaptive_threads(false);   // every step on all the threads
     return s;
 }
 
@@ -108,6 +110,7 @@ Scene clump_bed(unsigned threads) {
     servo.target = 2e3;
     servo.max_speed = 0.05;
     s.add_servo(servo);
+    s.set_adaptive_threads(false);
     return s;
 }
 
@@ -175,6 +178,7 @@ TEST(Threads, StateHashIsTheSameForOneToFourThreads) {
     std::vector<std::uint64_t> hashes;
     for (unsigned threads = 1; threads <= 4; ++threads) {
         Scene s = jostling_bed(threads);
+        s.set_adaptive_threads(false);   // every step on all the threads
         s.step(1500);
         hashes.push_back(state_hash(s));
         if (threads > 1) continue;
@@ -195,6 +199,7 @@ TEST(Threads, StateHashIsTheSameForOneToFourThreads) {
 
 TEST(Threads, SwitchingThreadCountMidRunChangesNothing) {
     Scene steady = pour(1), switched = pour(1);
+    switched.set_adaptive_threads(true);   // the governor's choices change nothing either
     steady.step(3000);
     switched.step(1000);
     switched.set_threads(2);
@@ -234,6 +239,50 @@ TEST(Threads, TeamRunsEveryTaskOnceAndPassesErrorsOn) {
     auto add = [&](unsigned t) { sum.fetch_add(t); };
     team.run(add, 10);
     EXPECT_EQ(sum.load(), 45u);
+}
+
+// The governor on a model machine: a step on c threads takes cost(c)
+// seconds. Returns the time of `steps` steps and the mean count used.
+template <typename Cost>
+std::pair<double, double> governed(unsigned threads, std::uint64_t steps, Cost cost) {
+    ThreadGovernor g;
+    g.reset(threads);
+    double seconds = 0.0, used = 0.0;
+    for (std::uint64_t k = 0; k < steps; ++k) {
+        const unsigned c = g.threads();
+        EXPECT_GE(c, 1u);
+        EXPECT_LE(c, threads);
+        const double dt = cost(c, k);
+        seconds += dt;
+        used += c;
+        g.record(dt);
+    }
+    return {seconds, used / double(steps)};
+}
+
+// Where threads pay (two cores free: 1.9x), the governor keeps to two and
+// loses < 2% to its trials of one; where they do not (the second core busy:
+// a step on two threads waits for a descheduled worker, 10x slower), it runs
+// on one and loses < 3% to its trials of two; when the machine turns busy
+// midway, it follows within a few windows.
+TEST(Threads, GovernorKeepsToTheCountThatPays) {
+    const std::uint64_t steps = 200000;
+    auto quiet = [](unsigned c, std::uint64_t) { return c == 2 ? 1.0 / 1.9 : 1.0; };
+    auto busy = [](unsigned c, std::uint64_t) { return c == 2 ? 10.0 : 1.0; };
+    const auto [quiet_time, quiet_used] = governed(2, steps, quiet);
+    EXPECT_LT(quiet_time, 1.02 * double(steps) / 1.9);
+    EXPECT_GT(quiet_used, 1.98);
+    const auto [busy_time, busy_used] = governed(2, steps, busy);
+    EXPECT_LT(busy_time, 1.03 * double(steps));
+    EXPECT_LT(busy_used, 1.01);
+    auto turning = [&](unsigned c, std::uint64_t k) { return k < steps / 2 ? quiet(c, k) : busy(c, k); };
+    const auto [turning_time, turning_used] = governed(2, steps, turning);
+    EXPECT_LT(turning_time, 1.03 * (0.5 * double(steps) / 1.9 + 0.5 * double(steps)));
+    // Four threads on a machine where two pay best: mostly two.
+    auto two_cores = [](unsigned c, std::uint64_t) { return c == 1 ? 1.0 : (c == 2 ? 0.53 : 2.0); };
+    const auto [four_time, four_used] = governed(4, steps, two_cores);
+    EXPECT_LT(four_time, 1.05 * 0.53 * double(steps));
+    EXPECT_NEAR(four_used, 2.0, 0.05);
 }
 
 }  // namespace

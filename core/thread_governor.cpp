@@ -1,0 +1,68 @@
+#include "core/thread_governor.hpp"
+
+#include <algorithm>
+
+namespace grainlab {
+
+namespace {
+// The counts worth trying below `max`: max, max/2, max/4, ... 1.
+bool candidate(unsigned count, unsigned max) {
+    for (unsigned c = max; c >= 1; c /= 2)
+        if (c == count) return true;
+    return false;
+}
+}  // namespace
+
+void ThreadGovernor::reset(unsigned threads) {
+    if (threads == max_) return;
+    *this = ThreadGovernor{};
+    max_ = best_ = current_ = std::clamp(threads, 1u, kMaxThreads);
+    for (unsigned c = 1; c <= max_; ++c) {
+        wait_[c] = kFirstTrial;
+        next_trial_[c] = kFirstTrial;
+    }
+}
+
+void ThreadGovernor::record(double seconds) {
+    if (max_ == 1) return;
+    seconds_ += seconds;
+    ++steps_;
+    // A trial already twice as slow as the best count's window is lost.
+    const bool lost = trial_ && per_step_[best_] > 0.0 && seconds_ > 2.0 * kWindow * per_step_[best_];
+    if (steps_ == kWindow || lost) end_window();
+}
+
+void ThreadGovernor::end_window() {
+    const double per_step = seconds_ / steps_;
+    double& mean = per_step_[current_];
+    if (trial_) {
+        // A trial wins when it beats the best count: then it is tried soon
+        // again if it loses residence; a loser waits twice as long each time.
+        wait_[current_] = per_step < per_step_[best_] ? kFirstTrial : std::min(2 * wait_[current_], kLongestWait);
+        mean = per_step;
+        trial_ = false;
+    } else {
+        // The count in use: a running mean, so that one odd window does not
+        // decide, yet a lasting change (a competing process) shows within a few.
+        mean = mean > 0.0 ? 0.5 * (mean + per_step) : per_step;
+    }
+    next_trial_[current_] = window_ + wait_[current_];
+    for (unsigned c = 1; c <= max_; ++c)
+        if (candidate(c, max_) && per_step_[c] > 0.0 && per_step_[c] < per_step_[best_]) best_ = c;
+    ++window_;
+    steps_ = 0;
+    seconds_ = 0.0;
+    choose_next();
+}
+
+void ThreadGovernor::choose_next() {
+    current_ = best_;
+    for (unsigned c = 1; c <= max_; ++c) {
+        if (c == best_ || !candidate(c, max_) || next_trial_[c] > window_) continue;
+        current_ = c;
+        trial_ = true;
+        return;
+    }
+}
+
+}  // namespace grainlab
