@@ -87,6 +87,12 @@ struct SceneArchiver {
         array(name + ".shear", p.shear);
         array(name + ".dashpot", p.dashpot);
         array(name + ".rolling", p.rolling);
+        // Checkpoints written before the per-pair normal force was stored lack
+        // it: those load with it zero (the next step's contact stage sets it).
+        if (in && !in->blobs.count(name + ".normal"))
+            p.normal.assign(p.pairs.size(), 0.0);
+        else
+            array(name + ".normal", p.normal);
     }
 
     void visit(Scene& s) {

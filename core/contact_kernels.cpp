@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "core/contact_normal.hpp"
+#include "core/contact_geometry.hpp"
 #include "core/effects.hpp"
 
 namespace grainlab {
@@ -50,15 +50,84 @@ inline double rolling_torque(double& state, double kr, double w_rel, double dt, 
     return m;
 }
 
+// What the law puts on a contact: the force on the first body (fx, fy), its
+// shear force s (along t), and the elastic normal force fe, stored per pair
+// for the measurements.
+struct ContactForce {
+    double fx, fy, s, fe;
+};
+
+// A pair list's state arrays as plain pointers, read once per kernel call.
+struct StateArrays {
+    double *shear, *dashpot, *rolling, *normal;
+    template <typename Pair>
+    explicit StateArrays(PairSet<Pair>& p)
+        : shear(p.shear.data()), dashpot(p.dashpot.data()), rolling(p.rolling.data()), normal(p.normal.data()) {}
+};
+
+// The linear law on one contact's geometry, for either pair kind: normal
+// spring (and dashpot), shear spring with Coulomb slip, rolling resistance.
+// `k` is the pair's index into its state arrays.
+template <unsigned E, typename Geometry>
+inline ContactForce linear_law(const PairCoefficients& c, const Geometry& g, const StateArrays& state, std::size_t k,
+                               double dt, double& elastic, double& slip, double& viscous) {
+    ContactForce f{0.0, 0.0, 0.0, c.kn * g.overlap};
+    double fn = f.fe;
+    if constexpr (has(E, kViscous))
+        fn += dashpot_force<E>(c.kn, c.damping_ratio, g.m_eff, g.vn(), dt, state.dashpot[k], viscous);
+    f.fx = -fn * g.n.x;
+    f.fy = -fn * g.n.y;
+    if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * f.fe * f.fe * c.inv_kn;
+    if constexpr (has(E, kFriction)) {
+        if (c.ks > 0.0) {
+            f.s = shear_update(state.shear[k], c.ks, c.inv_ks, g.vt(), dt, c.friction * f.fe, slip);
+            if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * f.s * f.s * c.inv_ks;
+        }
+        state.shear[k] = f.s;
+        f.fx -= f.s * g.n.y;
+        f.fy += f.s * g.n.x;
+    }
+    state.normal[k] = f.fe;
+    return f;
+}
+
+// The rolling torque on the first body (rolling resistance), after the
+// shear's torques are booked (the order the results are bit-identical in).
+template <unsigned E, typename Geometry>
+inline double rolling_law(const PairCoefficients& c, const Geometry& g, double fe, const StateArrays& state,
+                          std::size_t k, double dt, double& elastic, double& roll) {
+    return rolling_torque<E>(state.rolling[k], rolling_stiffness(c, g.rolling_radius), g.w_rel, dt,
+                             c.rolling_friction * g.rolling_radius * fe, elastic, roll);
+}
+
+// A candidate that does not touch: its state resets.
+template <unsigned E>
+inline void separated(const StateArrays& state, std::size_t k) {
+    if constexpr (has(E, kFriction)) state.shear[k] = 0.0;
+    if constexpr (has(E, kRolling)) state.rolling[k] = 0.0;
+    if constexpr (has(E, kViscous) && has(E, kTrackEnergy)) state.dashpot[k] = 0.0;
+    state.normal[k] = 0.0;
+}
+
+template <unsigned E>
+inline void add_energy(EnergyStep* energy, double elastic, double slip, double viscous, double roll) {
+    if constexpr (has(E, kTrackEnergy)) {
+        energy->elastic += elastic;
+        energy->friction += slip;
+        energy->viscous_damping += viscous;
+        energy->rolling += roll;
+    } else {
+        (void)energy, (void)elastic, (void)slip, (void)viscous, (void)roll;
+    }
+}
+
 template <unsigned E>
 struct DiskContact {
     static void run(const DiskContactArgs& a) {
         const DiskKin* kin = a.kin;
         Load* load = a.load;
         const DiskPair* pairs = a.pairs->pairs.data();
-        double* shear = a.pairs->shear.data();
-        double* dashpot = a.pairs->dashpot.data();
-        double* rolling = a.pairs->rolling.data();
+        const StateArrays state(*a.pairs);
         const double dt = a.dt;
         double elastic = 0.0, slip = 0.0, viscous = 0.0, roll = 0.0;
         for (std::size_t k = a.begin; k < a.end; ++k) {
@@ -76,65 +145,38 @@ struct DiskContact {
             if constexpr (has(E, kDeferSecond)) lj = Load{};
             const DiskKin& A = kin[i];
             const DiskKin& B = kin[j];
-            const double dx = B.x - A.x, dy = B.y - A.y, reach = A.r + B.r;
-            const double d2 = dx * dx + dy * dy;
-            if (!touching(d2, reach)) {
-                if constexpr (has(E, kFriction)) shear[k] = 0.0;
-                if constexpr (has(E, kRolling)) rolling[k] = 0.0;
+            const DiskDiskProbe p = probe(A, B);
+            if (!p.touching()) {
                 if constexpr (has(E, kViscous) && has(E, kTrackEnergy)) {
                     // The contact ended in the last step: its last dashpot force F(n-1) still
                     // worked over [n-1, n], trapezoid with F(n) = 0. Without this term the
                     // ledger missed ~z w dt of every collision's energy (-10% imbalance at
                     // the automatic step, O(dt)).
-                    if (dashpot[k] != 0.0)
-                        viscous += 0.5 * dt * ((A.vx - B.vx) * dx + (A.vy - B.vy) * dy) / std::sqrt(d2) * dashpot[k];
-                    dashpot[k] = 0.0;
+                    if (state.dashpot[k] != 0.0)
+                        viscous += 0.5 * dt * ((A.vx - B.vx) * p.dx + (A.vy - B.vy) * p.dy) / std::sqrt(p.d2) *
+                                   state.dashpot[k];
                 }
+                separated<E>(state, k);
                 continue;
             }
-            const ContactNormal nrm = disk_disk_normal(dx, dy, d2, reach);
-            const double nx = nrm.nx, ny = nrm.ny, overlap = reach - nrm.d;
+            const auto g = geometry(A, B, p);
             const PairCoefficients& c = a.coeff[A.mat * a.materials + B.mat];
-            const double fe = c.kn * overlap;
-            const double rvx = A.vx - B.vx, rvy = A.vy - B.vy;
-            double fn = fe;
-            if constexpr (has(E, kViscous))
-                fn += dashpot_force<E>(c.kn, c.damping_ratio, A.m * B.m / (A.m + B.m), rvx * nx + rvy * ny, dt,
-                                       dashpot[k], viscous);
-            double fx = -fn * nx, fy = -fn * ny;
-            if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * fe * fe * c.inv_kn;
+            const ContactForce f = linear_law<E>(c, g, state, k, dt, elastic, slip, viscous);
             if constexpr (has(E, kFriction)) {
-                const double bi = A.r - 0.5 * overlap, bj = B.r - 0.5 * overlap;
-                double s = 0.0;
-                if (c.ks > 0.0) {
-                    const double vt = -rvx * ny + rvy * nx + A.w * bi + B.w * bj;
-                    s = shear_update(shear[k], c.ks, c.inv_ks, vt, dt, c.friction * fe, slip);
-                    if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * s * s * c.inv_ks;
-                }
-                shear[k] = s;
-                fx -= s * ny;
-                fy += s * nx;
-                load[i].t += bi * s;
-                lj.t += bj * s;
+                load[i].t += g.arm_i * f.s;
+                lj.t += g.arm_j * f.s;
             }
             if constexpr (has(E, kRolling)) {
-                const double rr = A.r * B.r / (A.r + B.r);
-                const double m = rolling_torque<E>(rolling[k], rolling_stiffness(c, rr), A.w - B.w, dt,
-                                                   c.rolling_friction * rr * fe, elastic, roll);
+                const double m = rolling_law<E>(c, g, f.fe, state, k, dt, elastic, roll);
                 load[i].t += m;
                 lj.t -= m;
             }
-            load[i].fx += fx;
-            load[i].fy += fy;
-            lj.fx -= fx;
-            lj.fy -= fy;
+            load[i].fx += f.fx;
+            load[i].fy += f.fy;
+            lj.fx -= f.fx;
+            lj.fy -= f.fy;
         }
-        if constexpr (has(E, kTrackEnergy)) {
-            a.energy->elastic += elastic;
-            a.energy->friction += slip;
-            a.energy->viscous_damping += viscous;
-            a.energy->rolling += roll;
-        }
+        add_energy<E>(a.energy, elastic, slip, viscous, roll);
     }
 };
 
@@ -145,80 +187,42 @@ struct WallContact {
         Load* load = a.load;
         const Wall* walls = a.walls->data();
         const WallPair* pairs = a.pairs->pairs.data();
-        double* shear = a.pairs->shear.data();
-        double* dashpot = a.pairs->dashpot.data();
-        double* rolling = a.pairs->rolling.data();
+        const StateArrays state(*a.pairs);
         const double dt = a.dt;
         double elastic = 0.0, slip = 0.0, viscous = 0.0, roll = 0.0;
         for (std::size_t k = a.begin; k < a.end; ++k) {
             const DiskKin& D = kin[pairs[k].disk];
             const Wall& W = walls[pairs[k].wall];
             WallLoad& on_wall = a.wall_loads[pairs[k].wall];
-            const Vec2 centre{D.x, D.y};
-            const Vec2 q = closest_on_segment(W.a, W.b, centre);
-            const Vec2 delta = q - centre;
-            const double d2 = dot(delta, delta);
-            // At a joint of walls an end-point contact is the joined wall's alone
-            // (duplicate_at_joint: it was counted twice, doubling the stiffness).
-            if (!touching(d2, D.r) || duplicate_at_joint(*a.walls, pairs[k].wall, q, centre, D.r)) {
-                if constexpr (has(E, kFriction)) shear[k] = 0.0;
-                if constexpr (has(E, kRolling)) rolling[k] = 0.0;
+            const DiskWallProbe p = probe(D, *a.walls, pairs[k].wall);
+            if (!p.touching()) {
                 if constexpr (has(E, kViscous) && has(E, kTrackEnergy)) {
                     // The last dashpot force's work over the step in which the contact ended
                     // (see the disk-disk kernel).
-                    if (dashpot[k] != 0.0 && d2 > 0.0) {
-                        const Vec2 vw = W.moved_velocity_at(q);
-                        viscous += 0.5 * dt * dot(Vec2{D.vx, D.vy} - vw, delta) / std::sqrt(d2) * dashpot[k];
+                    if (state.dashpot[k] != 0.0 && p.d2 > 0.0) {
+                        const Vec2 vw = W.moved_velocity_at(p.q);
+                        viscous += 0.5 * dt * dot(Vec2{D.vx, D.vy} - vw, p.delta) / std::sqrt(p.d2) * state.dashpot[k];
                     }
-                    dashpot[k] = 0.0;
                 }
+                separated<E>(state, k);
                 continue;
             }
-            const ContactNormal normal = disk_wall_normal(W, delta, d2, D.r);
-            const Vec2 nrm{normal.nx, normal.ny};
-            const double overlap = D.r - normal.d, arm = D.r - 0.5 * overlap;
-            const Vec2 cp = centre + arm * nrm;
-            const Vec2 vw = W.moved_velocity_at(cp);
-            const double rvx = D.vx - vw.x, rvy = D.vy - vw.y;
+            const auto g = geometry(D, W, p);
             const PairCoefficients& c = a.coeff[D.mat * a.materials + W.mat];
-            const double fe = c.kn * overlap;
-            double fn = fe;
-            if constexpr (has(E, kViscous))
-                fn += dashpot_force<E>(c.kn, c.damping_ratio, D.m, rvx * nrm.x + rvy * nrm.y, dt, dashpot[k],
-                                       viscous);
-            double fx = -fn * nrm.x, fy = -fn * nrm.y;
-            if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * fe * fe * c.inv_kn;
-            if constexpr (has(E, kFriction)) {
-                double s = 0.0;
-                if (c.ks > 0.0) {
-                    const double vt = -rvx * nrm.y + rvy * nrm.x + D.w * arm;
-                    s = shear_update(shear[k], c.ks, c.inv_ks, vt, dt, c.friction * fe, slip);
-                    if constexpr (has(E, kTrackEnergy)) elastic += 0.5 * s * s * c.inv_ks;
-                }
-                shear[k] = s;
-                fx -= s * nrm.y;
-                fy += s * nrm.x;
-                load[pairs[k].disk].t += arm * s;
-            }
-            if constexpr (has(E, kRolling)) {
-                // Against a wall R_r is the disk's radius, and the rotation is relative to the wall's.
-                load[pairs[k].disk].t += rolling_torque<E>(rolling[k], rolling_stiffness(c, D.r), D.w - W.moved_omega, dt,
-                                                           c.rolling_friction * D.r * fe, elastic, roll);
-            }
-            load[pairs[k].disk].fx += fx;
-            load[pairs[k].disk].fy += fy;
-            on_wall.force.x -= fx;
-            on_wall.force.y -= fy;
+            const ContactForce f = linear_law<E>(c, g, state, k, dt, elastic, slip, viscous);
+            Load& ld = load[pairs[k].disk];
+            if constexpr (has(E, kFriction)) ld.t += g.arm_i * f.s;
+            // Against a wall R_r is the disk's radius, and the rotation is relative to the wall's.
+            if constexpr (has(E, kRolling)) ld.t += rolling_law<E>(c, g, f.fe, state, k, dt, elastic, roll);
+            ld.fx += f.fx;
+            ld.fy += f.fy;
+            on_wall.force.x -= f.fx;
+            on_wall.force.y -= f.fy;
             ++on_wall.contacts;
             on_wall.contact_stiffness += c.kn;
-            on_wall.moment -= cross(cp - W.pivot, {fx, fy});
+            on_wall.moment -= cross(g.point - W.pivot, {f.fx, f.fy});
         }
-        if constexpr (has(E, kTrackEnergy)) {
-            a.energy->elastic += elastic;
-            a.energy->friction += slip;
-            a.energy->viscous_damping += viscous;
-            a.energy->rolling += roll;
-        }
+        add_energy<E>(a.energy, elastic, slip, viscous, roll);
     }
 };
 

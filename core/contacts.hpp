@@ -29,9 +29,13 @@ struct PairSet {
     std::vector<double> shear;     // incremental shear force, along t = perp(n)
     std::vector<double> dashpot;   // last step's dashpot force, for exact energy bookkeeping
     std::vector<double> rolling;   // rolling resistance torque on the first body
+    // Elastic normal force (>= 0) of the last contact stage, 0 where the pair
+    // did not touch: what the measurements read (Scene::for_each_contact), so
+    // that no one re-derives the law. Not contact history: the law never reads it.
+    std::vector<double> normal;
     std::size_t size() const { return pairs.size(); }
-    // The state arrays, so merge and remap treat them all alike.
-    auto state() { return std::array<std::vector<double>*, 3>{&shear, &dashpot, &rolling}; }
+    // The per-pair arrays, so merge and remap treat them all alike.
+    auto state() { return std::array<std::vector<double>*, 4>{&shear, &dashpot, &rolling, &normal}; }
 };
 
 using DiskPairs = PairSet<DiskPair>;
@@ -174,8 +178,8 @@ void remap_rows(PairSet<Pair>& set, const std::vector<std::uint32_t>& new_row, c
             for (std::size_t k = 0; k < sorted.size(); ++k) next[k] = (*values)[kept[sorted[k]]];
         values->swap(next);
     }
-    // The shear force (along t = perp(n), n from the first body) and the
-    // dashpot force are symmetric in the pair; the rolling torque, the one on
+    // The shear force (along t = perp(n), n from the first body), the
+    // dashpot force and the normal force are symmetric in the pair; the rolling torque, the one on
     // the first body, is antisymmetric: it changes sign with the pair's order.
     if constexpr (std::is_same_v<Pair, DiskPair>) {
         if (set.rolling.size() == sorted.size())

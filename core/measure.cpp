@@ -138,9 +138,9 @@ OverlapStats disk_overlaps(const Scene& scene) {
     for (const DiskPair& p : pairs.pairs) {
         const DiskKin& a = disks.kin[p.i];
         const DiskKin& b = disks.kin[p.j];
-        const double d = std::hypot(b.x - a.x, b.y - a.y), overlap = a.r + b.r - d;
-        if (overlap <= 0) continue;
-        const double relative = overlap / std::min(a.r, b.r);
+        const DiskDiskProbe probed = probe(a, b);
+        if (!probed.touching()) continue;
+        const double relative = geometry(a, b, probed).overlap / std::min(a.r, b.r);
         o.max = std::max(o.max, relative);
         sum += relative;
         ++o.contacts;

@@ -491,19 +491,8 @@ unsigned Scene::effects() const {
 
 ContactCounts Scene::contact_counts() const {
     ContactCounts n;
-    for (const DiskPair& p : disk_pairs_.pairs) {
-        const DiskKin& a = disks_.kin[p.i];
-        const DiskKin& b = disks_.kin[p.j];
-        const double dx = b.x - a.x, dy = b.y - a.y;
-        n.disk_disk += touching(dx * dx + dy * dy, a.r + b.r);
-    }
-    for (const WallPair& p : wall_pairs_.pairs) {
-        const DiskKin& d = disks_.kin[p.disk];
-        const Vec2 q = closest_on_segment(walls_[p.wall].a, walls_[p.wall].b, {d.x, d.y});
-        // As the contact kernel: at a joint of walls, an end-point contact is counted once.
-        n.disk_wall += touching(dot(q - Vec2{d.x, d.y}, q - Vec2{d.x, d.y}), d.r) &&
-                       !duplicate_at_joint(walls_, p.wall, q, {d.x, d.y}, d.r);
-    }
+    for (const DiskPair& p : disk_pairs_.pairs) n.disk_disk += probe(disks_.kin[p.i], disks_.kin[p.j]).touching();
+    for (const WallPair& p : wall_pairs_.pairs) n.disk_wall += probe(disks_.kin[p.disk], walls_, p.wall).touching();
     return n;
 }
 

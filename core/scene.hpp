@@ -15,7 +15,7 @@
 #include "core/clump_template.hpp"
 #include "core/clumps.hpp"
 #include "core/contact_kernels.hpp"
-#include "core/contact_normal.hpp"
+#include "core/contact_geometry.hpp"
 #include "core/contacts.hpp"
 #include "core/disks.hpp"
 #include "core/energy.hpp"
@@ -83,18 +83,16 @@ struct ContactInfo {
     std::int64_t body_b;         // id, or -1 - wall id for a wall contact
     Vec2 point, normal;          // normal from a to b
     Vec2 from, to;               // centre of a; centre of b or the point on the wall
-    double fn, fs;               // elastic normal force (>= 0), shear force
+    double fn, fs;               // elastic normal force (>= 0), shear force, of the last contact stage
     double kn, ks;               // the pair's (series) stiffnesses
     double overlap;              // > 0
     double rolling;              // rolling resistance torque on a (0 without rolling resistance)
     bool sliding;                // |fs| at the Coulomb limit (see kSlidingFraction)
 };
 
-// A contact counts as sliding when |fs| >= kSlidingFraction mu fn. The stored
-// shear force of a contact that slid in the last step is mu times the normal
-// force of that step's positions, while fn here is that of the positions
-// now; in quasi-static loading the two differ by ~1e-4 relative per step, so
-// an exact test would miss loading contacts that slide.
+// A contact counts as sliding when |fs| >= kSlidingFraction mu fn. Both are
+// the last contact stage's, and a sliding contact's shear force is mu fn to
+// round-off; the margin keeps that round-off from deciding.
 constexpr double kSlidingFraction = 1.0 - 1e-3;
 
 struct WallMotion {
@@ -310,42 +308,36 @@ private:
     static constexpr std::size_t kNoRow = std::numeric_limits<std::size_t>::max();
 };
 
+// The contacts touching now (the narrow phase at the current positions) with
+// the forces of the last contact stage, as the kernels stored them: a contact
+// that began since has fn = 0 until the next step.
 template <typename Visit>
 void Scene::for_each_contact(Visit&& visit) const {
+    auto stored = [](const std::vector<double>& v, std::size_t k) { return v.empty() ? 0.0 : v[k]; };
+    auto info = [&](const ContactGeometry& g, const PairCoefficients& pm, const auto& pairs, std::size_t k,
+                    std::uint32_t body_a, std::int64_t body_b, Vec2 from) {
+        const double fn = stored(pairs.normal, k), fs = stored(pairs.shear, k);
+        return ContactInfo{body_a, body_b, g.point, g.n, from, g.other, fn, fs, pm.kn, pm.ks, g.overlap,
+                           stored(pairs.rolling, k),
+                           pm.friction > 0 && std::fabs(fs) >= kSlidingFraction * pm.friction * fn};
+    };
     for (std::size_t k = 0; k < disk_pairs_.size(); ++k) {
         const DiskPair& p = disk_pairs_.pairs[k];
         const DiskKin& a = disks_.kin[p.i];
         const DiskKin& b = disks_.kin[p.j];
-        const Vec2 ca{a.x, a.y}, cb{b.x, b.y};
-        const double dx = b.x - a.x, dy = b.y - a.y, d2 = dx * dx + dy * dy, reach = a.r + b.r;
-        if (!touching(d2, reach)) continue;
-        const ContactNormal cn = disk_disk_normal(dx, dy, d2, reach);
-        const Vec2 n{cn.nx, cn.ny};
-        const double overlap = reach - cn.d;
-        const auto& pm = materials_.pair(a.mat, b.mat);
-        const double fn = pm.kn * overlap, fs = disk_pairs_.shear.empty() ? 0.0 : disk_pairs_.shear[k];
-        visit(ContactInfo{disks_.id[p.i], disks_.id[p.j], ca + (a.r - 0.5 * overlap) * n, n, ca, cb, fn, fs, pm.kn,
-                          pm.ks, overlap, disk_pairs_.rolling.empty() ? 0.0 : disk_pairs_.rolling[k],
-                          pm.friction > 0 && std::fabs(fs) >= kSlidingFraction * pm.friction * fn});
+        const DiskDiskProbe probed = probe(a, b);
+        if (!probed.touching()) continue;
+        visit(info(geometry(a, b, probed), materials_.pair(a.mat, b.mat), disk_pairs_, k, disks_.id[p.i],
+                   disks_.id[p.j], {a.x, a.y}));
     }
     for (std::size_t k = 0; k < wall_pairs_.size(); ++k) {
         const WallPair& p = wall_pairs_.pairs[k];
         const DiskKin& a = disks_.kin[p.disk];
         const Wall& w = walls_[p.wall];
-        const Vec2 ca{a.x, a.y};
-        const Vec2 q = closest_on_segment(w.a, w.b, ca);
-        const Vec2 delta = q - ca;
-        const double d2 = dot(delta, delta);
-        // As the contact kernel: at a joint of walls, an end-point contact is counted once.
-        if (!touching(d2, a.r) || duplicate_at_joint(walls_, p.wall, q, ca, a.r)) continue;
-        const ContactNormal cn = disk_wall_normal(w, delta, d2, a.r);
-        const Vec2 n{cn.nx, cn.ny};
-        const double overlap = a.r - cn.d;
-        const auto& pm = materials_.pair(a.mat, w.mat);
-        const double fn = pm.kn * overlap, fs = wall_pairs_.shear.empty() ? 0.0 : wall_pairs_.shear[k];
-        visit(ContactInfo{disks_.id[p.disk], -1 - std::int64_t(w.id), ca + (a.r - 0.5 * overlap) * n, n, ca, q, fn,
-                          fs, pm.kn, pm.ks, overlap, wall_pairs_.rolling.empty() ? 0.0 : wall_pairs_.rolling[k],
-                          pm.friction > 0 && std::fabs(fs) >= kSlidingFraction * pm.friction * fn});
+        const DiskWallProbe probed = probe(a, walls_, p.wall);
+        if (!probed.touching()) continue;
+        visit(info(geometry(a, w, probed), materials_.pair(a.mat, w.mat), wall_pairs_, k, disks_.id[p.disk],
+                   -1 - std::int64_t(w.id), {a.x, a.y}));
     }
 }
 

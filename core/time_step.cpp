@@ -4,7 +4,7 @@
 #include <array>
 #include <cmath>
 
-#include "core/contact_normal.hpp"
+#include "core/contact_geometry.hpp"
 
 namespace grainlab {
 
@@ -196,28 +196,21 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
     for (const DiskPair& p : disk_pairs.pairs) {
         const DiskKin& A = disks.kin[p.i];
         const DiskKin& B = disks.kin[p.j];
-        const double dx = B.x - A.x, dy = B.y - A.y;
-        const ContactNormal cn = disk_disk_normal(dx, dy, dx * dx + dy * dy, A.r + B.r);
-        const Vec2 nrm{cn.nx, cn.ny};
-        const Vec2 point = Vec2{A.x, A.y} + (A.r - 0.5 * (A.r + B.r - cn.d)) * nrm;
+        const ContactGeometry g = geometry(A, B, probe(A, B));
         const Body a = body_of(disks, clumps, p.i), b = body_of(disks, clumps, p.j);
-        add_contact(materials.pair(A.mat, B.mat), nrm, point, a, &b, A.r * B.r / (A.r + B.r),
-                    A.m * B.m / (A.m + B.m));
+        add_contact(materials.pair(A.mat, B.mat), g.n, g.point, a, &b, g.rolling_radius, g.m_eff);
     }
     for (const WallPair& p : wall_pairs.pairs) {
         const DiskKin& D = disks.kin[p.disk];
         const Wall& w = walls[p.wall];
-        const Vec2 centre{D.x, D.y};
-        const Vec2 q = closest_on_segment(w.a, w.b, centre);
+        const DiskWallProbe probed = probe(D, walls, p.wall);
         // At a joint of walls an end-point contact is the joined wall's alone,
         // as in the contact kernel: counting it twice doubled its stiffness.
-        if (duplicate_at_joint(walls, p.wall, q, centre, D.r)) continue;
-        const Vec2 delta = q - centre;
-        const ContactNormal cn = disk_wall_normal(w, delta, dot(delta, delta), D.r);
-        const Vec2 nrm{cn.nx, cn.ny};
+        if (duplicate_at_joint(walls, p.wall, probed.q, probed.centre, D.r)) continue;
         // The kernel's contact point: the lever arm is r - overlap / 2.
-        const Vec2 point = centre + (D.r - 0.5 * (D.r - cn.d)) * nrm;
-        add_contact(materials.pair(D.mat, w.mat), nrm, point, body_of(disks, clumps, p.disk), nullptr, D.r, D.m);
+        const ContactGeometry g = geometry(D, w, probed);
+        add_contact(materials.pair(D.mat, w.mat), g.n, g.point, body_of(disks, clumps, p.disk), nullptr,
+                    g.rolling_radius, g.m_eff);
     }
     StepBound out;
     const auto [omega2_network, where] = stiffness.bound();

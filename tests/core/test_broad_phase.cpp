@@ -35,10 +35,23 @@ Scene packing(double skin, double mu) {
     return build_scene(set, {m}, disks, walls);
 }
 
-// Engine contacts against the all-pairs search; returns the number of contacts.
-std::size_t expect_contacts_match(const Scene& s, const char* label) {
-    std::map<ContactKey, RefContact> ref;
+// Steps n steps, returning the all-pairs contacts at the start of the last:
+// the positions whose forces the engine's contact stage stores.
+std::vector<RefContact> step_keeping_last_stage(Scene& s, std::uint64_t n) {
+    s.step(n - 1);
+    std::vector<RefContact> last = brute_force_contacts(s);
+    s.step(1);
+    return last;
+}
+
+// Engine contacts against the all-pairs search (the contacts touching now,
+// with their normals), their normal forces against the search at the last
+// contact stage (`last_stage`, from step_keeping_last_stage; a contact that
+// began since carries no force yet); returns the number of contacts.
+std::size_t expect_contacts_match(const Scene& s, const std::vector<RefContact>& last_stage, const char* label) {
+    std::map<ContactKey, RefContact> ref, stage;
     for (const RefContact& c : brute_force_contacts(s)) ref[{c.a, c.b}] = c;
+    for (const RefContact& c : last_stage) stage[{c.a, c.b}] = c;
     std::size_t matched = 0;
     for (const ContactInfo& c : s.contacts()) {
         const ContactKey k = key_of(c);
@@ -49,9 +62,11 @@ std::size_t expect_contacts_match(const Scene& s, const char* label) {
             continue;
         }
         const RefContact& r = it->second;
-        // fn = kn overlap; overlaps ~1e-5 m from coordinates ~1e-2 m carry
-        // ~1e-12 relative cancellation error, far inside 1e-9.
-        EXPECT_NEAR(c.fn, r.kn * r.overlap, 1e-9 * r.kn * r.overlap) << label;
+        // fn = kn overlap at the last stage; overlaps ~1e-5 m from coordinates
+        // ~1e-2 m carry ~1e-12 relative cancellation error, far inside 1e-9.
+        const auto was = stage.find(k);
+        const double fn = was == stage.end() ? 0.0 : was->second.kn * was->second.overlap;
+        EXPECT_NEAR(c.fn, fn, 1e-9 * fn) << label;
         EXPECT_NEAR(sign * c.normal.x, r.normal.x, 1e-9) << label;
         EXPECT_NEAR(sign * c.normal.y, r.normal.y, 1e-9) << label;
         ++matched;
@@ -100,13 +115,13 @@ TEST(BroadPhase, ContactsAndLoadsEqualAllPairsSearchForTwoSkins) {
         double worst = 0.0;
         std::size_t contacts = 0;
         for (int check = 0; check < 6; ++check) {
-            s.step(300);
+            const std::vector<RefContact> last_stage = step_keeping_last_stage(s, 300);
             if (check == 2) {   // removals rewrite rows and pairs
                 s.remove_disk(323);   // the last row
                 s.remove_disk(5);     // replaced by the last row
                 s.remove_disk(100);
             }
-            contacts += expect_contacts_match(s, skin < 1e-4 ? "small skin" : "large skin");
+            contacts += expect_contacts_match(s, last_stage, skin < 1e-4 ? "small skin" : "large skin");
             worst = std::max(worst, worst_load_error(s));
         }
         std::printf("skin %.3g m: %llu rebuilds in %llu steps, %zu contacts checked\n", s.skin(),
@@ -123,12 +138,12 @@ TEST(BroadPhase, ContactsAndLoadsEqualAllPairsSearchForTwoSkins) {
 TEST(BroadPhase, SkinDoesNotChangeTrajectories) {
     Scene small = packing(0.01 * kSpacing, 0.5), large = packing(0.25 * kSpacing, 0.5);
     for (int k = 0; k < 10; ++k) {
-        small.step(200);
+        const std::vector<RefContact> last_stage = step_keeping_last_stage(small, 200);
         large.step(200);
         if (k == 4) {
             small.remove_disk(17), large.remove_disk(17);
         }
-        expect_contacts_match(small, "frictional, small skin");
+        expect_contacts_match(small, last_stage, "frictional, small skin");
     }
     ASSERT_GT(small.stage_times().rebuilds, 10 * large.stage_times().rebuilds);
     ASSERT_EQ(small.disks().size(), large.disks().size());

@@ -3,7 +3,8 @@
 --    walls, disks and clumps, rolling resistance): the same terms summed in
 --    the same order, so they agree to round-off;
 -- 2. a disk-disk overlap equals r_a + r_b - |x_b - x_a| from the positions,
---    and fn = k_n overlap with the series stiffness;
+--    and fn = k_n overlap with the series stiffness at the positions of the
+--    last contact stage (the forces are those the step applied);
 -- 3. a disk sliding on a frictional floor: sliding, fs = -mu fn;
 --    the same disk at rest: not sliding, fs = 0;
 -- 4. a spinning disk under rolling resistance: rolling = -sign(w) mu_r R fn;
@@ -70,22 +71,35 @@ end
 -- 2. Overlap and normal force of free disk pairs (members sit off their clump's centroid).
 local is_clump = {}
 for _, clump in ipairs(scene:clumps()) do is_clump[clump:id()] = true end
-local checked = 0
+local function overlap_now(c)
+    local a, b = scene:body(c.a), scene:body(c.b)
+    local ax, ay = a:position()
+    local bx, by = b:position()
+    return a:radius() + b:radius() - math.sqrt((bx - ax) ^ 2 + (by - ay) ^ 2)
+end
+local free_pairs = {}
 for _, c in ipairs(contacts) do
-    if c.b and not is_clump[c.a] and not is_clump[c.b] then
-        local a, b = scene:body(c.a), scene:body(c.b)
-        local ax, ay = a:position()
-        local bx, by = b:position()
-        local overlap = a:radius() + b:radius() - math.sqrt((bx - ax) ^ 2 + (by - ay) ^ 2)
+    if c.b and not is_clump[c.a] and not is_clump[c.b] and #free_pairs < 3 then
+        free_pairs[#free_pairs + 1] = {a = c.a, b = c.b, before = overlap_now(c)}
         -- The difference of two ~1e-3 m numbers: ~1e-19 m of round-off on
-        -- overlaps of ~1e-8 m, so 1e-9 relative is far above it.
-        check.near(c.overlap, overlap, 1e-9, "overlap of disks " .. c.a .. "-" .. c.b)
-        check.near(c.fn, 0.5e8 * c.overlap, 1e-12, "fn = (kn/2) overlap")   -- two equal kn in series
-        checked = checked + 1
-        if checked == 3 then break end
+        -- overlaps of ~1e-9 m, so 1e-9 relative is far above it.
+        check.near(c.overlap, overlap_now(c), 1e-9, "overlap of disks " .. c.a .. "-" .. c.b)
     end
 end
-assert(checked == 3, "no free disk pairs to check")
+assert(#free_pairs == 3, "no free disk pairs to check")
+-- One more step: its contact stage ran at the positions read above.
+scene:step(1)
+local checked = 0
+for _, c in ipairs(scene:contacts()) do
+    for _, p in ipairs(free_pairs) do
+        if c.a == p.a and c.b == p.b then
+            -- Two equal kn in series; the overlap's round-off as above.
+            check.near(c.fn, 0.5e8 * p.before, 1e-9, "fn = (kn/2) overlap at the last contact stage")
+            checked = checked + 1
+        end
+    end
+end
+assert(checked == 3, "the checked pairs must still touch after one step")
 
 -- 3. and 4.: one disk on a frictional floor, resting at its static overlap
 -- (so fn stays m g) and moving or spinning.
