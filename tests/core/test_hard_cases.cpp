@@ -378,6 +378,18 @@ void soft_walls(double ratio, const char* label) {
     const Wall& bottom = s.wall(walls.bottom);
     const Wall& top = s.wall(walls.top);
     const double fb = wall_normal_force(bottom), ft = wall_normal_force(top);
+    // The balance over a window of steps: mean(fb - ft) - W = dP / T, P the
+    // bodies' momentum, which a body ringing with energy E (see above) changes
+    // by at most ~2 sqrt(2 m E), ~1e-9 kg m/s at 1e-13 J: over 2000 steps
+    // under 1e-6 N, against the 1e-3 W = 6e-3 N asserted. (fb and ft are
+    // ~1e4 W each, so one step's difference carries the ringing: 1.3e-3 W
+    // seen in the sanitizer build's history at 7.5e-14 J.)
+    double balance = 0.0;
+    constexpr int kWindow = 2000;
+    for (int k = 0; k < kWindow; ++k) {
+        s.step(1);
+        balance += (wall_normal_force(s.wall(walls.bottom)) - wall_normal_force(s.wall(walls.top))) / kWindow;
+    }
     const EnergyLedger& e = s.energy();
     std::printf("%s: wall kn %.4g N/m (contact %.4g N/m); the top wall stopped at step %llu, %.4g m from the "
                 "floor; bottom force %.6g N (target %.6g N), top %.6g N, weight %.6g N; %zu contacts on the "
@@ -386,7 +398,8 @@ void soft_walls(double ratio, const char* label) {
                 weight, o.contacts, o.largest_over_radius, e.kinetic, e.imbalance(), e.supplied());
     print_case(label, w, s, seconds_since(t0));
     report("series stiffness x sum of floor overlaps / floor force", k_contact * o.sum / fb, 1.0, 1e-6);
-    report("(floor force - top force) / weight", (fb - ft) / weight, 1.0, 1e-3);
+    report("(floor force - top force) / weight, one step", (fb - ft) / weight, 1.0, 1e-3);
+    report("(floor force - top force) / weight, mean of 2000 steps", balance / weight, 1.0, 1e-3);
     expect_clean(w, label);
     EXPECT_LT(w.ke_ratio, 1.0) << label;
     // (1e-4: round-off, and the ledger books half a step of the wall's work ahead.)
@@ -394,7 +407,7 @@ void soft_walls(double ratio, const char* label) {
     ASSERT_GT(o.contacts, 3u) << label;
     EXPECT_GT(o.largest_over_radius, 0.05) << label;   // soft: the overlaps are large
     EXPECT_NEAR(k_contact * o.sum / fb, 1.0, 1e-6) << label;
-    EXPECT_NEAR((fb - ft) / weight, 1.0, 1e-3) << label;
+    EXPECT_NEAR(balance / weight, 1.0, 1e-3) << label;
 }
 
 TEST(HardCase, SoftWallsOneTenthOfParticleStiffness) { soft_walls(0.1, "3 soft walls, kn 1:10"); }
