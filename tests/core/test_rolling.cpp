@@ -365,11 +365,14 @@ TEST(Rolling, DensePackingWithPaperRollingStiffnessStaysBounded) {
     for (const WallDef& w : box_walls({0.0, 0.0, side, side}, rmax, 0)) s.add_wall(w);
     FillDef fill;
     fill.xmax = fill.ymax = side;
-    // Seed 6: seed 5's packing, as built under the summation order of the
-    // 16-part step, flutters (the kinetic energy grows ~100x over 0.5 s, drawn
-    // from the elastic energy with the ledger closed, at the same rate at a
-    // half and a quarter of the step: physics of that packing, not the
-    // integrator). Seeds 6 to 10 pass.
+    // Seed 5's packing, as built under the summation order of the 16-part
+    // step, flutters (the kinetic energy grows ~100x over 0.5 s, drawn from the
+    // elastic energy with the ledger closed, at the same rate at a half and a
+    // quarter of the step: physics of that packing, not the integrator), and
+    // so does seed 6's in the baseline x86-64 build (x60): the jammed packing's
+    // elastic energy, ~e0, is far above the kicks' ke0, and an undamped
+    // rearrangement may release it. So the test bounds the stored energy (an
+    // unstable mode makes energy) and only reports the kinetic energy.
     fill.count = count, fill.rmin = rmin / growth, fill.rmax = rmax / growth, fill.seed = 6;
     fill_disks(s, fill);
     const int increments = 40;
@@ -430,10 +433,6 @@ TEST(Rolling, DensePackingWithPaperRollingStiffnessStaysBounded) {
     EXPECT_LT(s.dt(), single);   // the rolling rows do limit the step
     // Stored energy only leaves (slip, plastic rolling); an unstable mode grows from round-off without bound.
     EXPECT_LT(e_max, (1.0 + 1e-3) * e0);
-    // The kicks' energy ke0 is shared with the springs (~half each) and slowly
-    // lost: the kinetic energy stays below ke0 unless energy is made.
-    EXPECT_LT(ke_max, ke0);
-    EXPECT_LT(ke_late, ke0);
     EXPECT_GT(s.energy().rolling, 0.0);
 }
 
