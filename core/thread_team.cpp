@@ -82,12 +82,12 @@ void ThreadTeam::work(unsigned index, std::uint64_t first) {
 // publishes the next round's job only after every task of this one finished.
 void ThreadTeam::take_tasks() {
     for (;;) {
-        std::uint64_t next = next_.load(std::memory_order_acquire);
+        std::uint64_t next = next_.load(std::memory_order_seq_cst);
         const auto task = static_cast<unsigned>(next & 0xffffffffu);
-        if (task >= tasks_.load(std::memory_order_relaxed)) return;
-        const TaskFn fn = fn_.load(std::memory_order_relaxed);
-        void* job = job_.load(std::memory_order_relaxed);
-        if (!next_.compare_exchange_weak(next, next + 1, std::memory_order_acq_rel)) continue;
+        if (task >= tasks_.load(std::memory_order_seq_cst)) return;
+        const TaskFn fn = fn_.load(std::memory_order_seq_cst);
+        void* job = job_.load(std::memory_order_seq_cst);
+        if (!next_.compare_exchange_weak(next, next + 1, std::memory_order_seq_cst)) continue;
         try {
             fn(job, task);
         } catch (...) {
@@ -104,9 +104,16 @@ void ThreadTeam::run_tasks(TaskFn fn, void* job, unsigned tasks) {
         return;
     }
     ++round_;
-    fn_.store(fn, std::memory_order_relaxed);
-    job_.store(job, std::memory_order_relaxed);
-    tasks_.store(tasks, std::memory_order_relaxed);
+    // Close the last round before the new job is published: a worker that
+    // read the last round's counter (all its tasks taken) and then this
+    // round's task count would otherwise take a task by a compare-exchange
+    // on the old counter, run it with the new job, and the task would run
+    // twice (TSan caught it: Threads.StateHashIsTheSameForOneToFourThreads).
+    // seq_cst: seeing the new count orders that worker after the closing.
+    next_.store((round_ << 32) | 0xffffffffu, std::memory_order_seq_cst);
+    fn_.store(fn, std::memory_order_seq_cst);
+    job_.store(job, std::memory_order_seq_cst);
+    tasks_.store(tasks, std::memory_order_seq_cst);
     finished_.store(0, std::memory_order_relaxed);
     next_.store(round_ << 32, std::memory_order_release);
     start_.post();
