@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 #include "core/contact_geometry.hpp"
 
@@ -171,7 +172,7 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
     BlockNetwork stiffness(bodies);
     // The dashpot matrix, built like the normal stiffness with c = 2 z
     // sqrt(m_eff kn) (see below); only when some pair has dashpots.
-    std::vector<BlockNetwork> damping;
+    std::optional<BlockNetwork> damping;
     // Adds one contact; `b` is null for a wall contact.
     auto add_contact = [&](const PairCoefficients& c, Vec2 nrm, Vec2 point, const Body& a, const Body* b,
                            double rolling_radius, double m_eff) {
@@ -188,9 +189,9 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
                           Vec3{0.0, 0.0, b ? -b->r : 0.0});
         stiffness.end_contact();
         if (c.damping_ratio > 0) {
-            if (damping.empty()) damping.emplace_back(bodies);
-            damping[0].add(2.0 * c.damping_ratio * std::sqrt(m_eff * c.kn), a.index, un, bi, vn);
-            damping[0].end_contact();
+            if (!damping) damping.emplace(bodies);
+            damping->add(2.0 * c.damping_ratio * std::sqrt(m_eff * c.kn), a.index, un, bi, vn);
+            damping->end_contact();
         }
     };
     for (const DiskPair& p : disk_pairs.pairs) {
@@ -207,7 +208,6 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
         // At a joint of walls an end-point contact is the joined wall's alone,
         // as in the contact kernel: counting it twice doubled its stiffness.
         if (duplicate_at_joint(walls, p.wall, probed.q, probed.centre, D.r)) continue;
-        // The kernel's contact point: the lever arm is r - overlap / 2.
         const ContactGeometry g = geometry(D, w, probed);
         add_contact(materials.pair(D.mat, w.mat), g.n, g.point, body_of(disks, clumps, p.disk), nullptr,
                     g.rolling_radius, g.m_eff);
@@ -240,7 +240,7 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
     // damped walls has z sqrt(2). So c is bounded like omega^2, by the same
     // bound on the dashpot matrix. (The contacts' largest z, used before, let
     // that disk diverge at dt_safety 0.95.)
-    const double cmax = damping.empty() ? 0.0 : damping_scale * damping[0].bound().first;
+    const double cmax = damping ? damping_scale * damping->bound().first : 0.0;
     out.critical_dt = omega2 > 0 ? 2.0 / (std::sqrt(omega2 + 0.25 * cmax * cmax) + 0.5 * cmax) : INFINITY;
     return out;
 }
