@@ -2,8 +2,9 @@
 // it and the established codes on the same packing file and parameters).
 //   bench_side_by_side write DIR   the 5792-disk packing as DIR/packing.data (a
 //                                  LAMMPS data file) and the parameters as DIR/params.lmp
-//   bench_side_by_side run DIR [threads=1] [rolling=0] [warmup=1000] [steps=20000]
+//   bench_side_by_side run DIR [threads=1] [rolling=0] [warmup=1000] [steps=20000] [adaptive=1]
 //                                  reads DIR/packing.data, steps it, prints one line of key=value
+//                                  (adaptive=0 pins the thread count; the stage times per particle-step)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -194,21 +195,29 @@ int run(const std::string& dir, const std::map<std::string, std::string>& o) {
     const auto steps = static_cast<std::uint64_t>(option(o, "steps", 20000));
     Box box;
     Scene s = make_scene(read_packing(packing_path(dir), box), box, threads, rolling);
+    s.set_adaptive_threads(option(o, "adaptive", 1) != 0);
     s.step_bound();
     const auto n0 = s.contact_counts();
     double mass = 0.0;
     for (const auto& k : s.disks().kin) mass += k.m;
     s.step(warmup);
+    const grainlab::StageTimes before = s.stage_times();
     const auto t0 = std::chrono::steady_clock::now();
     s.step(steps);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto n1 = s.contact_counts();
     const std::size_t disks = s.disks().size();
+    const grainlab::StageTimes after = s.stage_times();
+    // Per stage, ns per particle-step.
+    const double per = 1e9 / (double(steps) * double(disks));
     std::printf("disks=%zu threads=%u rolling=%d steps=%llu mass=%.10g disk_disk0=%zu wall0=%zu disk_disk=%zu wall=%zu "
-                "rebuilds=%llu seconds=%.6f ns_per_particle_step=%.3f\n",
+                "rebuilds=%llu seconds=%.6f ns_per_particle_step=%.3f contacts_ns=%.3f integrate_ns=%.3f "
+                "threads_used=%.2f\n",
                 disks, threads, int(rolling), static_cast<unsigned long long>(steps), mass, n0.disk_disk,
-                n0.disk_wall, n1.disk_disk, n1.disk_wall, static_cast<unsigned long long>(s.stage_times().rebuilds),
-                seconds, seconds * 1e9 / (double(steps) * double(disks)));
+                n0.disk_wall, n1.disk_disk, n1.disk_wall, static_cast<unsigned long long>(after.rebuilds - before.rebuilds),
+                seconds, seconds * per, (after.contacts - before.contacts) * per,
+                (after.integrate - before.integrate) * per,
+                double(after.threads - before.threads) / double(steps));
     return 0;
 }
 
@@ -219,7 +228,7 @@ int main(int argc, char** argv) {
         const std::string mode = argc > 1 ? argv[1] : "";
         if (argc < 3 || (mode != "write" && mode != "run")) {
             std::fprintf(stderr, "usage: bench_side_by_side write DIR | run DIR [threads=1] [rolling=0] [warmup=1000] "
-                                 "[steps=20000]\n");
+                                 "[steps=20000] [adaptive=1: the thread count adapts; 0 pins it]\n");
             return 2;
         }
         if (mode == "write") return write(argv[2]);

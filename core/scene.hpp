@@ -107,6 +107,8 @@ struct ContactCounts {
 };
 
 struct StageTimes {
+    // contacts: the contact stage, which also advances the free disks (each
+    // part's as soon as its loads are complete); integrate: the clumps.
     double broad_phase = 0, contacts = 0, integrate = 0, walls = 0;
     std::uint64_t rebuilds = 0;
     std::uint64_t threads = 0;   // threads used, summed over the steps (/ steps: the mean)
@@ -256,8 +258,9 @@ private:
     void begin_energy_tracking();
     void bound_groups();
     using PartEnergies = std::array<EnergyStep, kParts>;
-    void contact_stage(PartEnergies& e, DiskContactFn disk, DiskContactFn cross, WallContactFn on_walls);
-    double integrate_stage(PartEnergies& e, IntegrateFn loose, IntegrateFn rigid);
+    double contact_stage(PartEnergies& e, DiskContactFn disk, DiskContactFn cross, WallContactFn on_walls,
+                         IntegrateFn loose);
+    double clump_stage(PartEnergies& e, IntegrateFn rigid);
 
     SceneSettings settings_;
     MaterialTable materials_;
@@ -281,7 +284,8 @@ private:
     // lists are stored in, where their groups begin (disk pairs: cross, own
     // per part; wall pairs: one per part), and the deferred loads of the cross
     // pairs: part a's from slot cross_begin_[a] on, and the slots each part
-    // receives, deferred_to_[deferred_into_[b], deferred_into_[b + 1]).
+    // receives, deferred_to_[deferred_into_[b], deferred_into_[b + 1]);
+    // touching_[b]: bit a set if a pair of part a touches a body of part b.
     PairOrder pair_order_;
     GroupBounds<DiskPair> disk_groups_{};
     GroupBounds<WallPair> wall_groups_{};
@@ -290,6 +294,7 @@ private:
     std::vector<Load> deferred_;
     std::vector<DeferredLoad> deferred_to_;
     std::array<std::size_t, kParts + 1> deferred_into_{};
+    std::array<std::uint32_t, kParts> touching_{};
     std::array<std::vector<WallLoad>, kParts> wall_loads_;  // per part, per wall
     ThreadTeam team_;
     ThreadGovernor governor_;

@@ -214,6 +214,10 @@ void Scene::bound_groups() {
             for (std::size_t k = disk_groups_[2 * a]; k < disk_groups_[2 * a + 1]; ++k)
                 visit(disk_pairs_.pairs[k].j, static_cast<std::uint32_t>(cross_begin_[a] + k - disk_groups_[2 * a]));
     };
+    for (unsigned b = 0; b < kParts; ++b) touching_[b] = 1u << b;
+    for (unsigned a = 0; a < kParts; ++a)
+        for (std::size_t k = disk_groups_[2 * a]; k < disk_groups_[2 * a + 1]; ++k)
+            touching_[pair_order_.part(disk_pairs_.pairs[k].j)] |= 1u << a;
     for_each_slot([&](std::uint32_t j, std::uint32_t) { ++start[pair_order_.part(j) + 1]; });
     for (unsigned b = 0; b < kParts; ++b) start[b + 1] += start[b];
     deferred_into_ = start;
@@ -222,20 +226,42 @@ void Scene::bound_groups() {
     grouped_ = true;
 }
 
-// Tasks [0, kParts): part a's contacts, its cross pairs putting their second
-// body's load into their deferred slots. Tasks [kParts, 2 kParts): the loads
-// deferred into part b, once the parts that defer into it (a <= b) are done.
-// Every body's load is thus summed in one order: its own part's pairs in list
-// order, then its deferred loads in slot order. Then the wall loads, part by part.
-void Scene::contact_stage(PartEnergies& e, DiskContactFn disk, DiskContactFn cross, WallContactFn on_walls) {
+namespace {
+// The larger of two squared displacements, NaN if either is (std::max drops
+// a NaN in its second argument).
+double worst(double a, double b) { return (a != a || b != b) ? NAN : std::max(a, b); }
+
+// Bound p of [0, n) cut into kParts ranges.
+std::size_t range_bound(std::size_t n, unsigned p) { return (n * p) / kParts; }
+}  // namespace
+
+// Two phases of kParts tasks. Phase 0, task a: part a's contacts, its cross
+// pairs putting their second body's load into their deferred slots. Phase 1,
+// task b: the loads deferred into part b, once every part with a pair that
+// touches part b's bodies is done (touching_[b]: b and parts a < b, since a
+// pair belongs to its first body's part); then part b's free disks advance at
+// once, no pair left to read them, and the
+// thread that summed their loads (the team keeps part b on one thread, round
+// after round) still holds them in its cache. Every body's load is thus
+// summed in one order: its own part's pairs in list order, then its deferred
+// loads in slot order. Then the wall loads, part by part. Returns the largest
+// squared displacement of a free disk.
+double Scene::contact_stage(PartEnergies& e, DiskContactFn disk, DiskContactFn cross, WallContactFn on_walls,
+                            IntegrateFn loose) {
     std::atomic<unsigned> contacts_done{0};   // bit a: part a's contacts are done
+    std::array<double, kParts> max_d2{};
     auto job = [&](unsigned task) {
         if (task >= kParts) {
             const unsigned b = task - kParts;
-            const unsigned needed = (2u << b) - 1;
+            const unsigned needed = touching_[b];
             wait_until([&] { return (contacts_done.load(std::memory_order_acquire) & needed) == needed; });
             apply_deferred(deferred_to_.data() + deferred_into_[b], deferred_to_.data() + deferred_into_[b + 1],
                            deferred_.data(), disks_.load.data());
+            const std::size_t begin = std::min<std::size_t>(pair_order_.part_begin(b), free_disks_);
+            const std::size_t end = std::min<std::size_t>(pair_order_.part_begin(b + 1), free_disks_);
+            if (begin < end)
+                max_d2[b] = loose(IntegratorArgs{&disks_, &clumps_, begin, end, settings_.gravity,
+                                                 settings_.local_damping, 0.5 * (dt_prev_ + dt_), dt_, &e[b]});
             return;
         }
         const unsigned a = task;
@@ -250,7 +276,7 @@ void Scene::contact_stage(PartEnergies& e, DiskContactFn disk, DiskContactFn cro
         on_walls(WallContactArgs{base, &wall_pairs_, wall_groups_[a], wall_groups_[a + 1], &walls_, loads.data()});
         contacts_done.fetch_or(1u << a, std::memory_order_release);
     };
-    team_.run(job, 2 * kParts);
+    team_.run(job, 2 * kParts, 2);
     for (std::size_t w = 0; w < walls_.size(); ++w) {
         WallLoad sum;
         for (unsigned a = 0; a < kParts; ++a) {
@@ -266,33 +292,18 @@ void Scene::contact_stage(PartEnergies& e, DiskContactFn disk, DiskContactFn cro
         wall_w.contacts = sum.contacts;
         wall_w.contact_stiffness = sum.contact_stiffness;
     }
+    double all = 0.0;
+    for (double d2 : max_d2) all = worst(all, d2);
+    return all;
 }
 
-namespace {
-// The larger of two squared displacements, NaN if either is (std::max drops
-// a NaN in its second argument).
-double worst(double a, double b) { return (a != a || b != b) ? NAN : std::max(a, b); }
-
-// Bound p of [0, n) cut into kParts ranges, on multiples of 8 (the vector
-// integrator's blocks) where n allows.
-std::size_t range_bound(std::size_t n, unsigned p, std::size_t align) {
-    const std::size_t even = (n * p) / kParts;
-    return std::min(n, (even + align - 1) / align * align);
-}
-}  // namespace
-
-// Part p advances its range of the free disks and its range of the clumps.
-double Scene::integrate_stage(PartEnergies& e, IntegrateFn loose, IntegrateFn rigid) {
+// Part p advances its range of the clumps (once every member's load is in).
+double Scene::clump_stage(PartEnergies& e, IntegrateFn rigid) {
     std::array<double, kParts> max_d2{};
     auto job = [&](unsigned p) {
-        IntegratorArgs args{&disks_, &clumps_, range_bound(free_disks_, p, 8), range_bound(free_disks_, p + 1, 8),
-                            settings_.gravity, settings_.local_damping, 0.5 * (dt_prev_ + dt_), dt_, &e[p]};
-        max_d2[p] = loose(args);
-        if (rigid) {
-            args.begin = range_bound(clumps_.size(), p, 1);
-            args.end = range_bound(clumps_.size(), p + 1, 1);
-            max_d2[p] = worst(max_d2[p], rigid(args));
-        }
+        max_d2[p] = rigid(IntegratorArgs{&disks_, &clumps_, range_bound(clumps_.size(), p),
+                                         range_bound(clumps_.size(), p + 1), settings_.gravity,
+                                         settings_.local_damping, 0.5 * (dt_prev_ + dt_), dt_, &e[p]});
     };
     team_.run(job, kParts);
     double all = 0.0;
@@ -319,11 +330,11 @@ void Scene::step(std::uint64_t n) {
         team_.set_active(adaptive_threads_ ? governor_.threads() : team_.threads());
         auto t = Clock::now();
         PartEnergies parts{};
-        contact_stage(parts, disk_kernel, cross_kernel, wall_kernel);
+        double max_d2 = contact_stage(parts, disk_kernel, cross_kernel, wall_kernel, integrate_disks);
         const double contacts = seconds_since(t);
         times_.contacts += contacts;
 
-        const double max_d2 = integrate_stage(parts, integrate_disks, integrate_clumps);
+        if (integrate_clumps) max_d2 = worst(max_d2, clump_stage(parts, integrate_clumps));
         const double integrate = seconds_since(t);
         governor_.record(contacts + integrate);
         times_.threads += team_.active();

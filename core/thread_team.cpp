@@ -73,51 +73,77 @@ void ThreadTeam::work(unsigned index, std::uint64_t first) {
         if (quit_.load(std::memory_order_relaxed)) return;
         // Posts it slept through are rounds already over: wait for the next one.
         wake = start_.value() + 1;
-        if (index < active_.load(std::memory_order_relaxed)) take_tasks();
+        if (index < active_.load(std::memory_order_relaxed)) take_tasks(index);
     }
 }
 
-// Takes and runs tasks of the current round until none is left. The job read
-// before the exchange belongs to the round the exchange confirms: the caller
-// publishes the next round's job only after every task of this one finished.
-void ThreadTeam::take_tasks() {
-    for (;;) {
-        std::uint64_t next = next_.load(std::memory_order_seq_cst);
-        const auto task = static_cast<unsigned>(next & 0xffffffffu);
-        if (task >= tasks_.load(std::memory_order_seq_cst)) return;
-        const TaskFn fn = fn_.load(std::memory_order_seq_cst);
-        void* job = job_.load(std::memory_order_seq_cst);
-        if (!next_.compare_exchange_weak(next, next + 1, std::memory_order_seq_cst)) continue;
-        try {
-            fn(job, task);
-        } catch (...) {
-            std::lock_guard<std::mutex> lock(error_mutex_);
-            if (!error_) error_ = std::current_exception();
+namespace {
+constexpr std::uint64_t cursor_word(std::uint64_t round, unsigned next, unsigned end) {
+    return (round << 32) | (std::uint64_t(next) << 16) | end;
+}
+}  // namespace
+
+// Takes and runs tasks of the published round, phase by phase, its own block
+// first, until none is left. The job read before an exchange belongs to the
+// round that exchange confirms: a round's job is replaced only after all its
+// tasks finished, when no cursor of that round has a task left to take.
+void ThreadTeam::take_tasks(unsigned index) {
+    const std::uint64_t round = published_.load(std::memory_order_seq_cst);
+    const unsigned per_phase = per_phase_.load(std::memory_order_seq_cst);
+    const unsigned phases = std::min(phases_.load(std::memory_order_seq_cst), kMaxPhases);
+    const unsigned blocks = std::min(blocks_.load(std::memory_order_seq_cst), kMaxThreads);
+    const TaskFn fn = fn_.load(std::memory_order_seq_cst);
+    void* job = job_.load(std::memory_order_seq_cst);
+    if (index >= blocks) return;
+    for (unsigned phase = 0; phase < phases; ++phase) {
+        for (unsigned j = 0; j < blocks; ++j) {
+            std::atomic<std::uint64_t>& cursor = cursors_[phase * kMaxThreads + (index + j) % blocks].word;
+            for (std::uint64_t word = cursor.load(std::memory_order_seq_cst);;) {
+                if ((word >> 32) != (round & 0xffffffffu)) return;   // that round is over
+                const unsigned next = unsigned(word >> 16) & 0xffffu, end = unsigned(word) & 0xffffu;
+                if (next >= end) break;
+                if (!cursor.compare_exchange_weak(word, word + (1u << 16), std::memory_order_seq_cst)) continue;
+                try {
+                    fn(job, phase * per_phase + next);
+                } catch (...) {
+                    std::lock_guard<std::mutex> lock(error_mutex_);
+                    if (!error_) error_ = std::current_exception();
+                }
+                finished_.fetch_add(1, std::memory_order_release);
+                word = cursor.load(std::memory_order_seq_cst);
+            }
         }
-        finished_.fetch_add(1, std::memory_order_release);
     }
 }
 
-void ThreadTeam::run_tasks(TaskFn fn, void* job, unsigned tasks) {
+void ThreadTeam::run_tasks(TaskFn fn, void* job, unsigned tasks, unsigned phases) {
+    if (phases == 0 || phases > kMaxPhases || tasks % phases != 0 || tasks > kMaxTasks)
+        throw InputError(message("ThreadTeam: ", tasks, " tasks in ", phases, " phases (1 .. ", kMaxPhases,
+                                 " phases of equal size, at most ", kMaxTasks, " tasks)"));
     if (workers_.empty() || active() == 1) {
         for (unsigned t = 0; t < tasks; ++t) fn(job, t);
         return;
     }
+    // Every cursor of the last round is spent (all its tasks finished), so a
+    // late worker of that round takes nothing while the job below changes.
     ++round_;
-    // Close the last round before the new job is published: a worker that
-    // read the last round's counter (all its tasks taken) and then this
-    // round's task count would otherwise take a task by a compare-exchange
-    // on the old counter, run it with the new job, and the task would run
-    // twice (TSan caught it: Threads.StateHashIsTheSameForOneToFourThreads).
-    // seq_cst: seeing the new count orders that worker after the closing.
-    next_.store((round_ << 32) | 0xffffffffu, std::memory_order_seq_cst);
+    const unsigned per_phase = tasks / phases, blocks = active();
     fn_.store(fn, std::memory_order_seq_cst);
     job_.store(job, std::memory_order_seq_cst);
-    tasks_.store(tasks, std::memory_order_seq_cst);
+    per_phase_.store(per_phase, std::memory_order_seq_cst);
+    phases_.store(phases, std::memory_order_seq_cst);
+    blocks_.store(blocks, std::memory_order_seq_cst);
     finished_.store(0, std::memory_order_relaxed);
-    next_.store(round_ << 32, std::memory_order_release);
+    for (unsigned phase = 0; phase < kMaxPhases; ++phase)
+        for (unsigned b = 0; b < blocks; ++b) {
+            const unsigned begin = phase < phases ? b * per_phase / blocks : 0;
+            const unsigned end = phase < phases ? (b + 1) * per_phase / blocks : 0;
+            cursors_[phase * kMaxThreads + b].word.store(cursor_word(round_ & 0xffffffffu, begin, end),
+                                                         std::memory_order_seq_cst);
+        }
+    published_.store(round_, std::memory_order_seq_cst);
     start_.post();
-    take_tasks();
+    take_tasks(0);
     wait_until([&] { return finished_.load(std::memory_order_acquire) == tasks; });
     std::exception_ptr error;
     {

@@ -1,9 +1,16 @@
 // A team of threads that runs the tasks of a stage, each task once, taken
-// dynamically from a shared counter (core/stepper.cpp: the step's fixed parts,
-// core/contacts.hpp kParts). Which thread runs a task never changes a result:
-// every task writes its own data and every sum over tasks is formed in task
-// order afterwards, so results are bit-identical for any thread count. A
-// descheduled thread holds up the stage by at most the task it has taken.
+// dynamically (core/stepper.cpp: the step's fixed parts, core/contacts.hpp
+// kParts). Which thread runs a task never changes a result: every task writes
+// its own data and every sum over tasks is formed in task order afterwards, so
+// results are bit-identical for any thread count. A descheduled thread holds
+// up the stage by at most the task it has taken.
+//
+// Each thread has a home block of the tasks (the same block every round and
+// every phase), takes those first and only then helps with the others' blocks:
+// part p's bodies, pairs and loads then stay in one core's cache from the
+// contacts through the integration, round after round. (Taking the lowest task
+// left, whichever thread, sent about half the data across cores every stage,
+// and two threads gained little over one.)
 //
 // Between stages a worker spins (a stage is shorter than a sleeping thread's
 // wake-up), and sleeps once it has waited 200 us (between calls of
@@ -65,29 +72,45 @@ public:
     void set_active(unsigned active);
     unsigned active() const { return active_.load(std::memory_order_relaxed); }
 
-    // Calls job(t) once for each t in [0, tasks), in increasing order of
-    // taking (a thread takes the lowest task not yet taken), and returns when
-    // all have returned. The first exception a task throws is rethrown here.
+    // Calls job(t) once for each t in [0, tasks) and returns when all have
+    // returned. The tasks are `phases` phases of tasks / phases tasks each
+    // (t = phase * (tasks / phases) + p); a thread takes a phase's tasks only
+    // once every task of the phases before it has been taken, so a task may
+    // wait for tasks of earlier phases (never of its own or later ones)
+    // without a deadlock. Within a phase, thread k of the active n takes the
+    // p in [k P / n, (k + 1) P / n) in increasing order first, then what is
+    // left of the other threads' blocks. The first exception a task throws is
+    // rethrown here.
+    static constexpr unsigned kMaxPhases = 4;
+    static constexpr unsigned kMaxTasks = 0xffff;
     template <typename Job>
-    void run(Job& job, unsigned tasks) {
-        run_tasks([](void* j, unsigned task) { (*static_cast<Job*>(j))(task); }, &job, tasks);
+    void run(Job& job, unsigned tasks, unsigned phases = 1) {
+        run_tasks([](void* j, unsigned task) { (*static_cast<Job*>(j))(task); }, &job, tasks, phases);
     }
 
 private:
     using TaskFn = void (*)(void*, unsigned);
-    void run_tasks(TaskFn fn, void* job, unsigned tasks);
-    void take_tasks();
+    void run_tasks(TaskFn fn, void* job, unsigned tasks, unsigned phases);
+    void take_tasks(unsigned index);
     void work(unsigned index, std::uint64_t first);
     void stop();
 
+    // A block's cursor: (round << 32) | (next << 16) | end. A thread takes
+    // task `next` by advancing it while next < end; the round in the word
+    // makes a late worker's exchange on last round's cursor fail, so it never
+    // runs a task with another round's job. Each on its own cache line.
+    struct alignas(64) Cursor {
+        std::atomic<std::uint64_t> word{0};
+    };
+
     std::vector<std::thread> workers_;
     Signal start_;
-    // (round << 32) | next task: a thread takes a task by advancing it, which
-    // fails once the round is over, so a late worker never runs a stale job.
-    std::atomic<std::uint64_t> next_{0};
+    // The round's job, published before its cursors and its number.
     std::atomic<TaskFn> fn_{nullptr};
     std::atomic<void*> job_{nullptr};
-    std::atomic<unsigned> tasks_{0};
+    std::atomic<unsigned> per_phase_{0}, phases_{0}, blocks_{0};
+    std::atomic<std::uint64_t> published_{0};   // the round whose job and cursors are out
+    Cursor cursors_[kMaxPhases * kMaxThreads];  // [phase * kMaxThreads + block]
     std::atomic<unsigned> finished_{0};
     std::atomic<bool> quit_{false};
     std::atomic<unsigned> active_{1};

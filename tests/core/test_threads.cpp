@@ -8,6 +8,7 @@
 // mid-run (which move the bounds between the parts).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -239,6 +240,34 @@ TEST(Threads, TeamRunsEveryTaskOnceAndPassesErrorsOn) {
     auto add = [&](unsigned t) { sum.fetch_add(t); };
     team.run(add, 10);
     EXPECT_EQ(sum.load(), 45u);
+}
+
+// Phases: every task of a phase may wait for every task of the phases before
+// it (as the contact stage's second phase waits for the first's parts), with
+// more threads than cores and each thread taking its own block first; the
+// waits must never deadlock, and every task must run once per round.
+TEST(Threads, PhasesMayWaitOnEarlierPhases) {
+    for (unsigned threads : {2u, 3u, 5u}) {
+        ThreadTeam team(threads);
+        constexpr unsigned kPerPhase = 16, kPhases = 3;
+        std::vector<std::atomic<int>> runs(kPerPhase * kPhases);
+        for (int round = 0; round < 100; ++round) {
+            std::array<std::atomic<unsigned>, kPhases> done{};
+            auto job = [&](unsigned t) {
+                const unsigned phase = t / kPerPhase;
+                if (phase > 0) wait_until([&] { return done[phase - 1].load() == kPerPhase; });
+                runs[t].fetch_add(1, std::memory_order_relaxed);
+                done[phase].fetch_add(1);
+            };
+            team.run(job, kPerPhase * kPhases, kPhases);
+            for (unsigned q = 0; q < kPhases; ++q) ASSERT_EQ(done[q].load(), kPerPhase) << threads << " threads";
+        }
+        for (const auto& r : runs) EXPECT_EQ(r.load(), 100) << threads << " threads";
+    }
+    ThreadTeam team(2);
+    auto nothing = [](unsigned) {};
+    EXPECT_THROW(team.run(nothing, 10, 3), InputError);   // phases of unequal size
+    EXPECT_THROW(team.run(nothing, 8, ThreadTeam::kMaxPhases + 1), InputError);
 }
 
 // The governor on a model machine: a step on c threads takes cost(c)
