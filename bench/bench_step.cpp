@@ -102,9 +102,9 @@ void effect(benchmark::State& state, Effect e) {
     const Packing& base = packing(5792, Law::frictional);
     grainlab::Scene s = *base.scene;
     grainlab::Material m = s.materials().materials[0];
-    if (e == Effect::frictionless) m.friction = 0.0;
-    if (e == Effect::rolling) m.rolling_friction = 0.14, m.rolling_stiffness = 500.0;
-    if (e == Effect::viscous) m.damping_ratio = 0.1;
+    if (e == Effect::frictionless) m["friction"] = 0.0;
+    if (e == Effect::rolling) m["rolling_friction"] = 0.14, m["rolling_stiffness"] = 500.0;
+    if (e == Effect::viscous) m["damping_ratio"] = 0.1;
     s.set_material(0, m);
     if (e == Effect::energy) s.set_track_energy(true);
     if (e == Effect::gravity) s.set_gravity({0.0, -9.81});

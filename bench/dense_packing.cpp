@@ -23,7 +23,7 @@ Packing make_dense_packing(const PackingSpec& spec) {
     p.scene = std::make_unique<Scene>(settings);
     Scene& s = *p.scene;
     Material m;
-    m.friction = 0.0;   // relax frictionless, as a radius expansion does
+    m["friction"] = 0.0;   // relax frictionless, as a radius expansion does
     const auto mat = s.add_material(m);
     const double w = p.width, h = p.height;
     const Vec2 corners[] = {{0, 0}, {w, 0}, {w, h}, {0, h}};
@@ -53,9 +53,9 @@ Packing make_dense_packing(const PackingSpec& spec) {
         s.step(100);
     }
     s.step(3000);
-    m.friction = spec.friction;
-    m.rolling_friction = spec.rolling_friction;
-    m.rolling_stiffness = spec.rolling_stiffness;
+    m["friction"] = spec.friction;
+    m["rolling_friction"] = spec.rolling_friction;
+    m["rolling_stiffness"] = spec.rolling_stiffness;
     s.set_material(mat, m);
     return p;
 }

@@ -128,13 +128,13 @@ Scene make_scene(const std::vector<Disk>& disks, const Box& box, unsigned thread
     Scene s(settings);
     grainlab::Material m;
     m.density = kDensity;
-    m.kn = 2.0 * kContactKn;
-    m.ks = 2.0 * kContactKs;
-    m.friction = kFriction;
-    m.damping_ratio = kDampingRatio;
+    m["kn"] = 2.0 * kContactKn;
+    m["ks"] = 2.0 * kContactKs;
+    m["friction"] = kFriction;
+    m["damping_ratio"] = kDampingRatio;
     if (rolling) {
-        m.rolling_friction = kRollingFriction;
-        m.rolling_stiffness = 2.0 * kContactKr;
+        m["rolling_friction"] = kRollingFriction;
+        m["rolling_stiffness"] = 2.0 * kContactKr;
     }
     const auto mat = s.add_material(m);
     const grainlab::Vec2 corners[] = {{0, 0}, {box.width, 0}, {box.width, box.height}, {0, box.height}};

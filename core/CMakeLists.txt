@@ -8,6 +8,9 @@ add_library(grainlab_core STATIC
   clump_template.cpp
   clumps.cpp
   contact_kernels.cpp
+  contact_model.cpp
+  contact_models.cpp
+  model_linear.cpp
   disks.cpp
   field_measure.cpp
   fill.cpp

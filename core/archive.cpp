@@ -111,12 +111,23 @@ struct SceneArchiver {
         for (std::size_t k = 0; k < materials; ++k) {
             Material& m = s.materials_.materials[k];
             const std::string p = "materials." + std::to_string(k) + ".";
-            std::vector<double> f{m.density, m.kn, m.ks, m.friction, m.damping_ratio, m.rolling_friction,
-                                  m.rolling_stiffness};
+            // The model's name, then the density and its declared parameters in
+            // their order. Checkpoints from before the models have no name:
+            // theirs is the linear model, whose parameters are their 6 values.
+            if (in && !in->texts.count(p + "model"))
+                m.model = "linear";
+            else
+                text(p + "model", m.model);
+            const ContactModel& model = contact_model(m.model, "checkpoint");
+            std::vector<double> f{m.density};
+            f.insert(f.end(), m.values.begin(), m.values.end());
             array(p + "values", f);
-            if (f.size() != 7) throw InputError("checkpoint: a material must hold 7 values");
-            m.density = f[0], m.kn = f[1], m.ks = f[2], m.friction = f[3], m.damping_ratio = f[4];
-            m.rolling_friction = f[5], m.rolling_stiffness = f[6];
+            if (f.size() != 1 + model.params.size())
+                throw InputError(message("checkpoint: a material of model '", model.name, "' must hold ",
+                                         1 + model.params.size(), " values (density and its parameters), not ",
+                                         f.size()));
+            m.density = f[0];
+            m.values.assign(f.begin() + 1, f.end());
             text(p + "name", m.name);
         }
         // Disks.

@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/contact_model.hpp"
+
 namespace grainlab {
 
 struct DiskPair {
@@ -34,6 +36,8 @@ struct PairSet {
     // that no one re-derives the law. Not contact history: the law never reads it.
     std::vector<double> normal;
     std::size_t size() const { return pairs.size(); }
+    // The array of a history slot a model declares (core/contact_model.hpp).
+    const std::vector<double>& history(History h) const { return h == History::kShear ? shear : rolling; }
     // The per-pair arrays, so merge and remap treat them all alike.
     auto state() { return std::array<std::vector<double>*, 4>{&shear, &dashpot, &rolling, &normal}; }
 };

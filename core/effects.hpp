@@ -1,7 +1,9 @@
 // The effects a scene uses, as bits. Kernels are templates over this mask and
 // are instantiated for every combination, so an unused effect is compiled out
 // of the loop instead of tested per contact; the scene picks the instance once
-// per batch of steps.
+// per batch of steps. The contact kernels are instantiated per contact model
+// (core/contact_kernel_impl.hpp), over its four contact bits only: a new model
+// adds its own kernels, it does not double everyone's.
 #pragma once
 
 #include <array>

@@ -1,39 +1,41 @@
 #include "core/material.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
 
 namespace grainlab {
 
-void validate(const Material& m, const char* where) {
+const ContactModel& Material::contact_model() const { return grainlab::contact_model(model, "material"); }
+
+double& Material::operator[](std::string_view param) {
+    const ContactModel& m = contact_model();
+    const std::size_t k = m.index(param, "material");
+    while (values.size() < m.params.size()) values.push_back(m.params[values.size()].fallback);
+    return values[k];
+}
+
+double Material::operator[](std::string_view param) const {
+    const ContactModel& m = contact_model();
+    const std::size_t k = m.index(param, "material");
+    return k < values.size() ? values[k] : m.params[k].fallback;
+}
+
+void validate(Material& m, const char* where) {
+    const ContactModel& model = grainlab::contact_model(m.model, where);
     require(std::isfinite(m.density) && m.density > 0, where, "density", "> 0", m.density);
-    require(std::isfinite(m.kn) && m.kn > 0, where, "kn", "> 0", m.kn);
-    require(std::isfinite(m.ks) && m.ks >= 0, where, "ks", ">= 0", m.ks);
-    require(std::isfinite(m.friction) && m.friction >= 0, where, "friction", ">= 0", m.friction);
-    require(std::isfinite(m.damping_ratio) && m.damping_ratio >= 0 && m.damping_ratio < 1, where,
-            "damping_ratio", "in [0, 1)", m.damping_ratio);
-    require(std::isfinite(m.rolling_friction) && m.rolling_friction >= 0, where, "rolling_friction", ">= 0",
-            m.rolling_friction);
-    require(std::isfinite(m.rolling_stiffness) && m.rolling_stiffness >= 0, where, "rolling_stiffness",
-            ">= 0 (0: k_s R_r^2)", m.rolling_stiffness);
+    require(m.values.size() <= model.params.size(), where, "values", "at most the model's parameters",
+            m.values.size());
+    while (m.values.size() < model.params.size()) m.values.push_back(model.params[m.values.size()].fallback);
+    for (std::size_t k = 0; k < model.params.size(); ++k) {
+        const ParamSpec& p = model.params[k];
+        require(std::isfinite(m.values[k]) && passes(p.check, m.values[k]), where, p.name, describe(p.check),
+                m.values[k]);
+    }
 }
 
 PairCoefficients combine(const Material& a, const Material& b) {
-    PairCoefficients c;
-    c.kn = series(a.kn, b.kn);
-    c.ks = (a.ks > 0 && b.ks > 0) ? series(a.ks, b.ks) : 0.0;
-    c.friction = std::min(a.friction, b.friction);
-    c.damping_ratio = std::max(a.damping_ratio, b.damping_ratio);
-    c.rolling_friction = std::min(a.rolling_friction, b.rolling_friction);
-    // Explicit rolling stiffnesses are per body, in series like kn and ks; a
-    // body without one (e.g. a wall) counts as rigid in rolling.
-    const double ka = a.rolling_stiffness, kb = b.rolling_stiffness;
-    c.rolling_stiffness = (ka > 0 && kb > 0) ? series(ka, kb) : std::max(ka, kb);
-    c.inv_kn = c.kn > 0 ? 1.0 / c.kn : 0.0;
-    c.inv_ks = c.ks > 0 ? 1.0 / c.ks : 0.0;
-    return c;
+    return a.contact_model().mix(a.values.data(), b.values.data());
 }
 
 namespace {
@@ -45,33 +47,42 @@ void rebuild_pairs(MaterialTable& t) {
         for (std::size_t j = 0; j < n; ++j) t.pairs[i * n + j] = combine(t.materials[i], t.materials[j]);
 }
 
+// A scene has one contact model: a material naming another is refused.
+void require_one_model(const MaterialTable& t, const Material& m, std::size_t skip, const char* where) {
+    for (std::size_t k = 0; k < t.materials.size(); ++k)
+        if (k != skip && t.materials[k].model != m.model)
+            throw InputError(message(where, ": model '", m.model, "' differs from material ", k, "'s '",
+                                     t.materials[k].model, "': a scene uses one contact model"));
+}
+
 }  // namespace
 
-std::size_t MaterialTable::add(const Material& m) {
-    validate(m, "material");
-    materials.push_back(m);
+std::size_t MaterialTable::add(const Material& m, const char* where) {
+    Material checked = m;
+    validate(checked, where);
+    require_one_model(*this, checked, materials.size(), where);
+    materials.push_back(checked);
     rebuild_pairs(*this);
     return materials.size() - 1;
 }
 
 void MaterialTable::replace(std::size_t index, const Material& m) {
-    validate(m, "material");
-    materials.at(index) = m;
+    Material checked = m;
+    validate(checked, "material");
+    require_one_model(*this, checked, index, "material");
+    materials.at(index) = checked;
     rebuild_pairs(*this);
 }
 
-bool MaterialTable::any_friction() const {
-    return std::any_of(materials.begin(), materials.end(),
-                       [](const Material& m) { return m.friction > 0 && m.ks > 0; });
+const ContactModel& MaterialTable::model() const {
+    return materials.empty() ? *contact_models().front() : materials.front().contact_model();
 }
 
-bool MaterialTable::any_rolling() const {
-    return std::any_of(pairs.begin(), pairs.end(), [](const PairCoefficients& c) { return c.rolling_friction > 0; });
-}
-
-bool MaterialTable::any_viscous() const {
-    return std::any_of(materials.begin(), materials.end(),
-                       [](const Material& m) { return m.damping_ratio > 0; });
+unsigned MaterialTable::effects() const {
+    unsigned e = 0;
+    const ContactModel& m = model();
+    for (const PairCoefficients& c : pairs) e |= m.effects(c);
+    return e;
 }
 
 }  // namespace grainlab

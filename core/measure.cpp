@@ -123,10 +123,7 @@ double unbalanced_force_ratio(const Scene& scene) {
 
 double contact_elastic_energy(const Scene& scene) {
     double e = 0.0;
-    scene.for_each_contact([&](const ContactInfo& c) {
-        e += 0.5 * c.fn * c.fn / c.kn;
-        if (c.ks > 0) e += 0.5 * c.fs * c.fs / c.ks;
-    });
+    scene.for_each_contact([&](const ContactInfo& c) { e += c.elastic_energy; });
     return e;
 }
 

@@ -56,7 +56,9 @@ void Scene::set_threads(unsigned threads) {
     settings_.threads = threads;
 }
 
-std::uint32_t Scene::add_material(const Material& m) { return static_cast<std::uint32_t>(materials_.add(m)); }
+std::uint32_t Scene::add_material(const Material& m, const char* where) {
+    return static_cast<std::uint32_t>(materials_.add(m, where));
+}
 
 std::uint32_t Scene::add_disk(const DiskDef& def) {
     const char* where = "disk";
@@ -478,9 +480,7 @@ void Scene::set_track_energy(bool on) {
 
 unsigned Scene::effects() const {
     unsigned e = 0;
-    if (materials_.any_friction()) e |= kFriction;
-    if (materials_.any_viscous()) e |= kViscous;
-    if (materials_.any_rolling()) e |= kRolling;
+    e |= materials_.effects();   // kFriction, kViscous, kRolling
     if (settings_.track_energy) e |= kTrackEnergy;
     if (settings_.local_damping > 0) e |= kLocalDamping;
     if (settings_.gravity.x != 0 || settings_.gravity.y != 0) e |= kGravity;

@@ -84,9 +84,10 @@ struct ContactInfo {
     Vec2 point, normal;          // normal from a to b
     Vec2 from, to;               // centre of a; centre of b or the point on the wall
     double fn, fs;               // elastic normal force (>= 0), shear force, of the last contact stage
-    double kn, ks;               // the pair's (series) stiffnesses
+    double kn, ks;               // the pair's stiffnesses at this overlap (pair_stiffness)
     double overlap;              // > 0
     double rolling;              // rolling resistance torque on a (0 without rolling resistance)
+    double elastic_energy;       // of the normal and shear springs at fn, fs (the model's)
     bool sliding;                // |fs| at the Coulomb limit (see kSlidingFraction)
 };
 
@@ -119,7 +120,7 @@ public:
     explicit Scene(SceneSettings settings = {});
 
     // --- building ---
-    std::uint32_t add_material(const Material& m);
+    std::uint32_t add_material(const Material& m, const char* where = "material");
     std::uint32_t add_disk(const DiskDef& def);
     std::uint32_t add_wall(const WallDef& def);
     std::uint32_t add_clump_template(ClumpTemplate t);
@@ -319,12 +320,14 @@ private:
 template <typename Visit>
 void Scene::for_each_contact(Visit&& visit) const {
     auto stored = [](const std::vector<double>& v, std::size_t k) { return v.empty() ? 0.0 : v[k]; };
+    const ContactModel& model = materials_.model();
     auto info = [&](const ContactGeometry& g, const PairCoefficients& pm, const auto& pairs, std::size_t k,
                     std::uint32_t body_a, std::int64_t body_b, Vec2 from) {
         const double fn = stored(pairs.normal, k), fs = stored(pairs.shear, k);
-        return ContactInfo{body_a, body_b, g.point, g.n, from, g.other, fn, fs, pm.kn, pm.ks, g.overlap,
-                           stored(pairs.rolling, k),
-                           pm.friction > 0 && std::fabs(fs) >= kSlidingFraction * pm.friction * fn};
+        const PairStiffness st = pair_stiffness(model, pm, g);
+        return ContactInfo{body_a, body_b, g.point, g.n, from, g.other, fn, fs, st.kn, st.ks, g.overlap,
+                           stored(pairs.rolling, k), model.elastic_energy(pm, g, fn, fs),
+                           st.friction > 0 && std::fabs(fs) >= kSlidingFraction * st.friction * fn};
     };
     for (std::size_t k = 0; k < disk_pairs_.size(); ++k) {
         const DiskPair& p = disk_pairs_.pairs[k];

@@ -38,10 +38,13 @@ std::uint64_t state_hash(const Scene& scene) {
         for (double v : {c.pos[k].x, c.pos[k].y, c.vel[k].x, c.vel[k].y, c.angle[k], c.w[k]}) h.add(v);
     for (const Wall& w : scene.walls())
         for (double v : {w.a.x, w.a.y, w.b.x, w.b.y, w.force.x, w.force.y, w.moment}) h.add(v);
-    for (double s : scene.disk_pairs().shear) h.add(s);
-    for (double s : scene.wall_pairs().shear) h.add(s);
-    for (double s : scene.disk_pairs().rolling) h.add(s);
-    for (double s : scene.wall_pairs().rolling) h.add(s);
+    // The contact history the model declares, per pair list. (The linear
+    // model's, shear then rolling, is what was hashed before the models: the
+    // reference hashes hold.)
+    for (History slot : scene.materials().model().history) {
+        for (double s : scene.disk_pairs().history(slot)) h.add(s);
+        for (double s : scene.wall_pairs().history(slot)) h.add(s);
+    }
     h.add(scene.time());
     h.add(std::uint64_t(scene.steps()));
     return h.h;

@@ -318,9 +318,10 @@ void Scene::step(std::uint64_t n) {
     team_.reset(settings_.threads);
     governor_.reset(settings_.threads);
     const unsigned fx = effects();
-    const DiskContactFn disk_kernel = disk_contact_kernel(fx);
-    const DiskContactFn cross_kernel = disk_contact_kernel(fx, true);
-    const WallContactFn wall_kernel = wall_contact_kernel(fx);
+    const ContactModel& model = materials_.model();
+    const DiskContactFn disk_kernel = disk_contact_kernel(model, fx);
+    const DiskContactFn cross_kernel = disk_contact_kernel(model, fx, true);
+    const WallContactFn wall_kernel = wall_contact_kernel(model, fx);
     const IntegrateFn integrate_disks = disk_integrator(fx);
     const IntegrateFn integrate_clumps = clumps_.size() ? clump_integrator(fx) : nullptr;
     const bool track = has(fx, kTrackEnergy);

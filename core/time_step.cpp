@@ -6,6 +6,8 @@
 #include <optional>
 
 #include "core/contact_geometry.hpp"
+#include "core/contact_model.hpp"
+#include "core/effects.hpp"
 
 namespace grainlab {
 
@@ -163,6 +165,16 @@ Vec3 direction_row(Vec2 d, Vec2 p, const Body& a) {
 }
 Vec3 negated(const Vec3& v) { return {-v[0], -v[1], -v[2]}; }
 
+// The normal stiffness of a disk touching its twin (same radius and
+// material) at overlap `overlap`: the floor below.
+double twin_stiffness(const MaterialTable& materials, const DiskKin& d, double overlap) {
+    DiskKin twin = d;
+    twin.x += 2.0 * d.r;
+    ContactGeometry g = geometry(d, twin, probe(d, twin));
+    g.overlap = overlap;
+    return pair_stiffness(materials.model(), materials.pair(d.mat, d.mat), g).kn;
+}
+
 }  // namespace
 
 StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const std::vector<Wall>& walls,
@@ -173,24 +185,27 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
     // The dashpot matrix, built like the normal stiffness with c = 2 z
     // sqrt(m_eff kn) (see below); only when some pair has dashpots.
     std::optional<BlockNetwork> damping;
-    // Adds one contact; `b` is null for a wall contact.
-    auto add_contact = [&](const PairCoefficients& c, Vec2 nrm, Vec2 point, const Body& a, const Body* b,
-                           double rolling_radius, double m_eff) {
+    // A pair's stiffnesses come from its contact model (pair_stiffness).
+    const ContactModel& model = materials.model();
+    // Adds one contact acting at `point`; `b` is null for a wall contact.
+    auto add_contact = [&](const PairCoefficients& c, const ContactGeometry& g, Vec2 point, const Body& a,
+                           const Body* b) {
         const long bi = b ? b->index : -1;
-        const Vec3 un = direction_row(nrm, point, a), vn = b ? negated(direction_row(nrm, point, *b)) : Vec3{};
-        stiffness.add(c.kn, a.index, un, bi, vn);
-        if (c.friction > 0) {
-            const Vec2 t = perp(nrm);
-            stiffness.add(c.ks, a.index, direction_row(t, point, a), bi,
+        const PairStiffness k = pair_stiffness(model, c, g);
+        const unsigned laws = model.effects(c);
+        const Vec3 un = direction_row(g.n, point, a), vn = b ? negated(direction_row(g.n, point, *b)) : Vec3{};
+        stiffness.add(k.kn, a.index, un, bi, vn);
+        if (laws & kFriction) {
+            const Vec2 t = perp(g.n);
+            stiffness.add(k.ks, a.index, direction_row(t, point, a), bi,
                           b ? negated(direction_row(t, point, *b)) : Vec3{});
         }
-        if (c.rolling_friction > 0)
-            stiffness.add(rolling_stiffness(c, rolling_radius), a.index, Vec3{0.0, 0.0, a.r}, bi,
-                          Vec3{0.0, 0.0, b ? -b->r : 0.0});
+        if (laws & kRolling)
+            stiffness.add(k.kr, a.index, Vec3{0.0, 0.0, a.r}, bi, Vec3{0.0, 0.0, b ? -b->r : 0.0});
         stiffness.end_contact();
-        if (c.damping_ratio > 0) {
+        if (laws & kViscous) {
             if (!damping) damping.emplace(bodies);
-            damping->add(2.0 * c.damping_ratio * std::sqrt(m_eff * c.kn), a.index, un, bi, vn);
+            damping->add(k.dashpot, a.index, un, bi, vn);
             damping->end_contact();
         }
     };
@@ -199,7 +214,7 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
         const DiskKin& B = disks.kin[p.j];
         const ContactGeometry g = geometry(A, B, probe(A, B));
         const Body a = body_of(disks, clumps, p.i), b = body_of(disks, clumps, p.j);
-        add_contact(materials.pair(A.mat, B.mat), g.n, g.point, a, &b, g.rolling_radius, g.m_eff);
+        add_contact(materials.pair(A.mat, B.mat), g, g.point, a, &b);
     }
     for (const WallPair& p : wall_pairs.pairs) {
         const DiskKin& D = disks.kin[p.disk];
@@ -209,8 +224,7 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
         // as in the contact kernel: counting it twice doubled its stiffness.
         if (duplicate_at_joint(walls, p.wall, probed.q, probed.centre, D.r)) continue;
         const ContactGeometry g = geometry(D, w, probed);
-        add_contact(materials.pair(D.mat, w.mat), g.n, g.point, body_of(disks, clumps, p.disk), nullptr,
-                    g.rolling_radius, g.m_eff);
+        add_contact(materials.pair(D.mat, w.mat), g, g.point, body_of(disks, clumps, p.disk), nullptr);
     }
     StepBound out;
     const auto [omega2_network, where] = stiffness.bound();
@@ -223,10 +237,10 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
     };
     for (std::size_t k = 0; k < n; ++k)
         if (disks.clump[k] == kNoClump)
-            floor(materials.pair(disks.kin[k].mat, disks.kin[k].mat).kn, disks.inv_mass[k], disks.id[k]);
+            floor(twin_stiffness(materials, disks.kin[k], 0.0), disks.inv_mass[k], disks.id[k]);
     for (std::size_t c = 0; c < clumps.size(); ++c) {
         const DiskKin& member = disks.kin[clumps.member_row[clumps.first[c]]];
-        floor(materials.pair(member.mat, member.mat).kn, clumps.inv_mass[c], clumps.id[c]);
+        floor(twin_stiffness(materials, member, 0.0), clumps.inv_mass[c], clumps.id[c]);
     }
     // Local damping's worst case (core/time_step.hpp): forces up to (1 + alpha) F.
     const double damping_scale = 1.0 + local_damping;

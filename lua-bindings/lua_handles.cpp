@@ -462,17 +462,15 @@ int material_set(lua_State* L) {
 int material_get(lua_State* L) {
     Handle& h = check_handle(L, 1, kMaterialType, "material:get");
     const Material& m = h.session->scene.materials().materials.at(h.id);
-    lua_createtable(L, 0, 7);
-    const std::pair<const char*, double> fields[] = {{"density", m.density},
-                                                     {"kn", m.kn},
-                                                     {"ks", m.ks},
-                                                     {"friction", m.friction},
-                                                     {"damping_ratio", m.damping_ratio},
-                                                     {"rolling_friction", m.rolling_friction},
-                                                     {"rolling_stiffness", m.rolling_stiffness}};
-    for (const auto& [k, v] : fields) {
-        lua_pushnumber(L, v);
-        lua_setfield(L, -2, k);
+    const ContactModel& model = m.contact_model();
+    lua_createtable(L, 0, int(model.params.size()) + 2);
+    lua_pushstring(L, m.model.c_str());
+    lua_setfield(L, -2, "model");
+    lua_pushnumber(L, m.density);
+    lua_setfield(L, -2, "density");
+    for (const ParamSpec& p : model.params) {
+        lua_pushnumber(L, m[p.name]);
+        lua_setfield(L, -2, p.name);
     }
     return 1;
 }

@@ -43,14 +43,18 @@ std::uint32_t read_fixity(lua_State* L, int index, const std::string& where) {
     return bits;
 }
 
+// The model (default: the material's, "linear" for a new one), the density
+// and the model's declared parameters; a key the model does not declare is
+// left for Options::done, which lists the known ones.
 void read_material(Options& o, Material& m) {
+    const std::string model = o.string("model", m.model);
+    if (model != m.model) {
+        m.model = model;
+        m.values.clear();   // another model's parameters: its defaults
+    }
+    const ContactModel& cm = contact_model(m.model, o.where().c_str());
     m.density = o.number("density", m.density);
-    m.kn = o.number("kn", m.kn);
-    m.ks = o.number("ks", m.ks);
-    m.friction = o.number("friction", m.friction);
-    m.damping_ratio = o.number("damping_ratio", m.damping_ratio);
-    m.rolling_friction = o.number("rolling_friction", m.rolling_friction);
-    m.rolling_stiffness = o.number("rolling_stiffness", m.rolling_stiffness);
+    for (const ParamSpec& p : cm.params) m[p.name] = o.number(p.name, m[p.name]);
 }
 
 namespace {
@@ -159,7 +163,7 @@ int scene_material(lua_State* L) {
     m.name = o.string("name", "");
     o.done();
     validate(m, "scene:material");
-    push_handle(L, 1, kMaterialType, s.scene.add_material(m));
+    push_handle(L, 1, kMaterialType, s.scene.add_material(m, "scene:material"));
     return 1;
 }
 

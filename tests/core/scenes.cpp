@@ -126,7 +126,7 @@ std::vector<RefContact> brute_force_contacts(const Scene& scene) {
             std::uint32_t ia = d.id[i], ib = d.id[j];
             Vec2 n{dx / dist, dy / dist};
             if (ib < ia) std::swap(ia, ib), n = -1.0 * n;
-            out.push_back({ia, ib, overlap, n, series_k(mats[a.mat].kn, mats[b.mat].kn)});
+            out.push_back({ia, ib, overlap, n, series_k(mats[a.mat]["kn"], mats[b.mat]["kn"])});
         }
         for (const Wall& w : scene.walls()) {
             // Closest point of the segment, by projection clamped to [0, 1].
@@ -136,7 +136,7 @@ std::vector<RefContact> brute_force_contacts(const Scene& scene) {
             const double dist = norm(q - p);
             if (dist >= a.r) continue;
             out.push_back({d.id[i], -1 - std::int64_t(w.id), a.r - dist, (1.0 / dist) * (q - p),
-                           series_k(mats[a.mat].kn, mats[w.mat].kn)});
+                           series_k(mats[a.mat]["kn"], mats[w.mat]["kn"])});
         }
     }
     return out;

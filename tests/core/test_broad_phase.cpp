@@ -22,7 +22,7 @@ Scene packing(double skin, double mu) {
     set.dt = 5e-7;    // fixed: the automatic step depends on the candidate list
     set.skin = skin;
     Material m;
-    m.friction = mu;
+    m["friction"] = mu;
     LatticeDef def;
     def.nx = def.ny = 18;
     def.spacing = kSpacing;

@@ -363,7 +363,7 @@ TEST(ClumpDynamics, DroppedBinaryClumpRestsFlatOnTwoContacts) {
     set.gravity = {0.0, -9.81};
     set.local_damping = 0.3;
     Material grain;      // mu 0.5
-    grain.damping_ratio = 0.2;
+    grain["damping_ratio"] = 0.2;
     Scene s(set);
     s.add_material(grain);
     WallDef floor;
@@ -547,7 +547,7 @@ TEST(ClumpDynamics, MembersOfOneClumpNeverCollide) {
     set.track_energy = true;
     Scene s(set);
     Material grain;   // frictional and damped: any self-contact would change the state
-    grain.damping_ratio = 0.3;
+    grain["damping_ratio"] = 0.3;
     s.add_material(grain);
     const std::uint32_t tmpl = s.add_clump_template(binary_clump_template(0.05));
     ClumpDef def;
@@ -559,7 +559,7 @@ TEST(ClumpDynamics, MembersOfOneClumpNeverCollide) {
     // The step bound of a lone clump is the one-twin floor 2 k_n / m alone:
     // no member-member rows.
     const StepBound b = s.step_bound();
-    const double floor_dt = 2.0 / std::sqrt(2.0 * series_k(grain.kn, grain.kn) / s.clumps().mass[c]);
+    const double floor_dt = 2.0 / std::sqrt(2.0 * series_k(grain["kn"], grain["kn"]) / s.clumps().mass[c]);
     report("lone clump critical_dt / floor", b.critical_dt / floor_dt, 1.0, 1e-12);
     EXPECT_NEAR(b.critical_dt / floor_dt, 1.0, 1e-12);
     s.step(2000);
@@ -597,8 +597,8 @@ struct Rocking {
 
 Scene rocking_clump(const SceneSettings& set, Rocking* out) {
     Material grain, wall;
-    grain.friction = wall.friction = 0.0;
-    wall.kn = 5e9;   // stiff floor: the rotational row dominates the one-twin floor
+    grain["friction"] = wall["friction"] = 0.0;
+    wall["kn"] = 5e9;   // stiff floor: the rotational row dominates the one-twin floor
     Scene s(set);
     s.add_material(grain);
     s.add_material(wall);
@@ -608,7 +608,7 @@ Scene rocking_clump(const SceneSettings& set, Rocking* out) {
     const double delta = 1.76, r2 = 1e-3, r1 = r1_for_unit_r2(delta) * r2, delta0 = 1e-6;
     const double half = 0.5 * delta * r1;
     const double inertia = grain.density * binary_union(r1, delta).polar;
-    const double omega = std::sqrt(2.0 * series_k(grain.kn, wall.kn) * half * half / inertia);
+    const double omega = std::sqrt(2.0 * series_k(grain["kn"], wall["kn"]) * half * half / inertia);
     const double theta_amp = 1e-3 * delta0 / half;   // overlaps change by 1e-3 of delta0
     ClumpDef def;
     def.tmpl = s.add_clump_template(binary_clump_template(delta));
@@ -646,7 +646,7 @@ TEST(ClumpTimeStep, RockingModeBoundAndStabilityLimit) {
     const StepBound b = s.step_bound();
     const double limit = 2.0 / r.omega;
     const double floor_dt =
-        2.0 / std::sqrt(2.0 * series_k(Material{}.kn, Material{}.kn) / s.clumps().mass[0]);
+        2.0 / std::sqrt(2.0 * series_k(Material{}["kn"], Material{}["kn"]) / s.clumps().mass[0]);
     std::printf("rocking omega %.6g rad/s: critical_dt %.6g s, 2/omega %.6g s, one-twin floor %.6g s\n", r.omega,
                 b.critical_dt, limit, floor_dt);
     report("critical_dt / (2/omega)", b.critical_dt / limit, 1.0, 0.0);
@@ -680,7 +680,7 @@ TEST(ClumpTimeStep, DenseClumpPackingAtAutomaticStepStaysBounded) {
     set.local_damping = 0.3;
     set.track_energy = true;
     Material grain;      // mu 0.5
-    grain.damping_ratio = 0.1;
+    grain["damping_ratio"] = 0.1;
     Scene s(set);
     s.add_material(grain);
     const double w = 0.03, h = 0.02;
@@ -762,7 +762,7 @@ Scene clump_pour(std::uint64_t seed, std::size_t count = 100) {
     set.gravity = {0.0, -9.81};
     set.track_energy = true;
     Material grain;      // mu 0.5, as examples/clumps.lua
-    grain.damping_ratio = 0.3;
+    grain["damping_ratio"] = 0.3;
     Scene s(set);
     s.add_material(grain);
     const double w = 0.02, h = 0.03;

@@ -25,11 +25,11 @@ struct CollisionResult {
 
 CollisionResult collide(double z) {
     Material m1, m2;
-    m1.density = 2650.0, m1.kn = 5e8, m1.friction = 0.0, m1.damping_ratio = z;
-    m2.density = 1500.0, m2.kn = 2e8, m2.friction = 0.0, m2.damping_ratio = z;
+    m1.density = 2650.0, m1["kn"] = 5e8, m1["friction"] = 0.0, m1["damping_ratio"] = z;
+    m2.density = 1500.0, m2["kn"] = 2e8, m2["friction"] = 0.0, m2["damping_ratio"] = z;
     const double r1 = 1.0e-3, r2 = 1.5e-3, v0 = 1.0, gap = 1e-5;
     const double mass1 = disk_mass(m1.density, r1), mass2 = disk_mass(m2.density, r2);
-    const double m_eff = mass1 * mass2 / (mass1 + mass2), k = series_k(m1.kn, m2.kn);
+    const double m_eff = mass1 * mass2 / (mass1 + mass2), k = series_k(m1["kn"], m2["kn"]);
     const double w = std::sqrt(k / m_eff);
 
     CollisionResult out;
@@ -124,7 +124,7 @@ INSTANTIATE_TEST_SUITE_P(Ratios, DampedCollision, ::testing::Values(0.1, 0.3));
 // left side. Counted, visited and stepped alike.
 TEST(Collision, CoincidentCentresAreOneContactEverywhere) {
     Material m;
-    m.density = 2650.0, m.kn = 1e6, m.friction = 0.0;
+    m.density = 2650.0, m["kn"] = 1e6, m["friction"] = 0.0;
     SceneSettings set;
     set.dt = 1e-7;
     Scene s(set);
@@ -164,7 +164,7 @@ TEST(Collision, CoincidentCentresAreOneContactEverywhere) {
     // One step from rest: v = F dt / m with F = k (r1 + r2) for the pair
     // (series stiffness k = kn / 2), k r for the wall contact.
     s.step(1);
-    const double k = series_k(m.kn, m.kn);
+    const double k = series_k(m["kn"], m["kn"]);
     const double fa = k * (a.radius + b.radius), fc = k * c.radius;
     // Round-off only: a few ulps of the products, 1e-12 relative is far above it.
     auto near = [](double got, double want) { EXPECT_NEAR(got, want, 1e-12 * std::fabs(want)); };

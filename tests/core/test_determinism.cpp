@@ -15,7 +15,7 @@ Scene busy_scene(double perturbation, int chunk = 3000) {
     set.local_damping = 0.3;
     set.track_energy = true;
     Material disk;
-    disk.damping_ratio = 0.1;
+    disk["damping_ratio"] = 0.1;
     Scene s = gas_box(set, disk, Material{}, 200, 1.0, 21);
     shift_row(s, s.disk_row(7), {perturbation, 0.0});
     s.set_wall_motion(3, wall_velocity({0.0, -0.2}));

@@ -15,7 +15,7 @@ namespace {
 
 Material smooth() {
     Material m;
-    m.friction = 0.0;
+    m["friction"] = 0.0;
     return m;
 }
 
@@ -106,7 +106,7 @@ void print_ledger(const EnergyLedger& e) {
 TEST(Energy, FrictionalCollisionsCloseTheLedger) {
     Material m;   // mu 0.5
     const double r = 1e-3, mass = disk_mass(m.density, r);
-    const double omega = std::sqrt(series_k(m.kn, m.kn) / (0.5 * mass));
+    const double omega = std::sqrt(series_k(m["kn"], m["kn"]) / (0.5 * mass));
     Random rng(3);
     double imbalance = 0.0, friction = 0.0, kinetic = 0.0;
     for (int n = 0; n < 40; ++n) {
@@ -178,7 +178,7 @@ TEST(Energy, BalanceClosesWithMovingWallFrictionAndViscousDamping) {
     set.track_energy = true;
     set.dt_safety = 0.1;
     Material disk;
-    disk.damping_ratio = 0.2;
+    disk["damping_ratio"] = 0.2;
     Scene s = gas_box(set, disk, Material{}, 300, 1.0, 14);
     s.step(5000);
     // The top wall (id 3) moves down, compressing the gas.
@@ -203,9 +203,9 @@ Scene lattice_packing(bool driven) {
     set.gravity = {0.0, -9.81};
     set.local_damping = 0.3;
     Material grain;   // mu 0.5
-    grain.damping_ratio = 0.1;
+    grain["damping_ratio"] = 0.1;
     Material wall;
-    wall.friction = 0.3;
+    wall["friction"] = 0.3;
     LatticeDef def;
     def.nx = def.ny = 16;
     def.jitter = 0.002;

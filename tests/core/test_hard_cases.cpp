@@ -234,8 +234,8 @@ TEST(HardCase, LargeOverlapsFromRadiusExpansionReleaseWithoutEjection) {
 TEST(HardCase, StiffRollingSpringsOnSmallDisksStayBounded) {
     const auto t0 = std::chrono::steady_clock::now();
     Material m = paper_material();
-    m.rolling_friction = 0.14;
-    m.rolling_stiffness = 500.0;
+    m["rolling_friction"] = 0.14;
+    m["rolling_stiffness"] = 500.0;
     const std::size_t count = 48;
     const double r = 0.75e-3, final_fraction = 0.80, fill_fraction = 0.45;
     const double side = std::sqrt(double(count) * kPi * r * r / final_fraction);
@@ -245,7 +245,7 @@ TEST(HardCase, StiffRollingSpringsOnSmallDisksStayBounded) {
     set.local_damping = 0.7;
     Scene s(guarded(set, box, r));
     Material frictionless = m;
-    frictionless.friction = 0.0, frictionless.rolling_friction = 0.0;
+    frictionless["friction"] = 0.0, frictionless["rolling_friction"] = 0.0;
     s.add_material(frictionless);   // grown without friction, as grainlab.sample does
     add_ccw_box(s, box, r, 0, 0, 0, 0);
     FillDef f;
@@ -284,9 +284,9 @@ TEST(HardCase, StiffRollingSpringsOnSmallDisksStayBounded) {
     }
     const EnergyLedger& e = s.energy();
     const double inertia = disk_inertia(m.density, r);
-    const double kr = series_k(m.rolling_stiffness, m.rolling_stiffness);
+    const double kr = series_k(m["rolling_stiffness"], m["rolling_stiffness"]);
     const double single_rolling = 2.0 / std::sqrt(kr / inertia);   // one rolling spring on one disk
-    const double single_normal = 2.0 / std::sqrt(series_k(m.kn, m.kn) / disk_mass(m.density, r));
+    const double single_normal = 2.0 / std::sqrt(series_k(m["kn"], m["kn"]) / disk_mass(m.density, r));
     std::printf("%zu disks of %.3g m, %zu contacts; dt %.4g s; one rolling spring 2/sqrt(k_r/I) = %.4g s, one "
                 "normal spring 2/sqrt(k_n/m) = %.4g s; kinetic energy before the kicks %.3g J, of the kicks %.4g "
                 "J; stored %.6g J -> %.6g J, dissipated: friction %.4g J, rolling %.4g J; imbalance %.3g J; %llu "
@@ -327,10 +327,10 @@ TEST(HardCase, StiffRollingSpringsOnSmallDisksStayBounded) {
 void soft_walls(double ratio, const char* label) {
     const auto t0 = std::chrono::steady_clock::now();
     Material grain = paper_material();
-    grain.damping_ratio = 0.2;
+    grain["damping_ratio"] = 0.2;
     Material wall = grain;
-    wall.kn = ratio * grain.kn, wall.ks = ratio * grain.ks, wall.friction = 0.0;
-    const double k_contact = series_k(grain.kn, wall.kn);
+    wall["kn"] = ratio * grain["kn"], wall["ks"] = ratio * grain["ks"], wall["friction"] = 0.0;
+    const double k_contact = series_k(grain["kn"], wall["kn"]);
     const std::size_t count = 100;
     const double rmin = 0.75e-3, rmax = 1e-3, width = 16e-3;
     const double height = double(count) * mean_disk_area(rmin, rmax) / (0.4 * width);
@@ -394,7 +394,7 @@ void soft_walls(double ratio, const char* label) {
     std::printf("%s: wall kn %.4g N/m (contact %.4g N/m); the top wall stopped at step %llu, %.4g m from the "
                 "floor; bottom force %.6g N (target %.6g N), top %.6g N, weight %.6g N; %zu contacts on the "
                 "floor, largest overlap %.3f r; kinetic now %.3g J, imbalance %.3g J of %.4g J supplied\n",
-                label, wall.kn, k_contact, static_cast<unsigned long long>(stop_step), top.a.y, fb, target, ft,
+                label, wall["kn"], k_contact, static_cast<unsigned long long>(stop_step), top.a.y, fb, target, ft,
                 weight, o.contacts, o.largest_over_radius, e.kinetic, e.imbalance(), e.supplied());
     print_case(label, w, s, seconds_since(t0));
     report("series stiffness x sum of floor overlaps / floor force", k_contact * o.sum / fb, 1.0, 1e-6);
@@ -459,7 +459,7 @@ TEST(HardCase, ClumpsWithNearlyCoincidentAndNearlySeparateMembers) {
     set.track_energy = true;
     Scene s(guarded(set, box, rmax));
     Material grain = paper_material();
-    grain.damping_ratio = 0.2;
+    grain["damping_ratio"] = 0.2;
     s.add_material(grain);
     add_ccw_box(s, box, 2.0 * rmax, 0, 0, 0, 0);
     const double deltas[2] = {0.05, 1.99};
@@ -547,7 +547,7 @@ OnWalls disk_on_walls(const std::vector<std::array<Vec2, 2>>& segments, Vec2 cen
     set.track_energy = true;
     OnWalls o{Scene(guarded(set, {-0.05, -0.05, 0.05, 0.05}, 0.0))};
     Material m = paper_material();
-    m.friction = mu;
+    m["friction"] = mu;
     o.scene.add_material(m);
     for (const auto& seg : segments) {
         WallDef w;
@@ -558,7 +558,7 @@ OnWalls disk_on_walls(const std::vector<std::array<Vec2, 2>>& segments, Vec2 cen
     d.x = centre.x, d.y = centre.y, d.radius = kDiskR, d.vx = velocity.x, d.vy = velocity.y;
     o.id = o.scene.add_disk(d);
     o.mass = disk_mass(m.density, kDiskR);
-    o.k = series_k(m.kn, m.kn);
+    o.k = series_k(m["kn"], m["kn"]);
     return o;
 }
 
@@ -762,7 +762,7 @@ void single_contact_servo(double damping, const char* label) {
         if (converged_at == 0 && s.servo(servo).converged()) converged_at = s.steps();
         if (converged_at && s.steps() >= converged_at + 5000) break;
     }
-    const double k = series_k(m.kn, m.kn);
+    const double k = series_k(m["kn"], m["kn"]);
     const double err = s.servo(servo).error();
     const double floor_force = wall_normal_force(s.wall(floor_id)), top_force = wall_normal_force(s.wall(top_id));
     const double overlap_top = body(s, 0).y + r - s.wall(top_id).a.y;
@@ -817,9 +817,9 @@ TEST(HardCase, ServoWallWithSingleContactLocalDamping) {
 TEST(HardCase, SampleConsolidatedTo100MPa) {
     const auto t0 = std::chrono::steady_clock::now();
     Material grain = paper_material();
-    grain.kn = 1e10, grain.ks = 5e9;
+    grain["kn"] = 1e10, grain["ks"] = 5e9;
     Material wall = grain;
-    wall.friction = 0.0;
+    wall["friction"] = 0.0;
     const std::size_t count = 150;
     const double rmin = 0.75e-3, rmax = 1e-3, target = 100e6;
     const double side = std::sqrt(double(count) * mean_disk_area(rmin, rmax) / 0.8);
@@ -828,7 +828,7 @@ TEST(HardCase, SampleConsolidatedTo100MPa) {
     set.local_damping = 0.7;
     Scene s(guarded(set, box0, rmax));
     Material frictionless = grain;
-    frictionless.friction = 0.0;
+    frictionless["friction"] = 0.0;
     s.add_material(frictionless);
     s.add_material(wall);
     const BoxWalls walls = add_ccw_box(s, box0, 0.25 * side, 1, 1, 1, 1);
@@ -928,7 +928,7 @@ TEST(HardCase, VeryPolydispersePackingStaysBounded) {
     set.track_energy = true;
     Scene s(guarded(set, box, rmax));
     Material grain = paper_material();
-    grain.damping_ratio = 0.2;
+    grain["damping_ratio"] = 0.2;
     s.add_material(grain);
     add_ccw_box(s, box, 2.0 * rmax, 0, 0, 0, 0);
     FillDef f;
@@ -953,7 +953,7 @@ TEST(HardCase, VeryPolydispersePackingStaysBounded) {
     for (const DiskKin& d : s.disks().kin) r_lo = std::min(r_lo, d.r), r_hi = std::max(r_hi, d.r);
     const StepBound b = s.step_bound();
     const EnergyLedger& e = s.energy();
-    const double k = series_k(grain.kn, grain.kn);
+    const double k = series_k(grain["kn"], grain["kn"]);
     std::printf("%zu disks, radii %.4g - %.4g m (ratio %.1f); dt %.4g s, critical bound %.4g s (limiting body %u, "
                 "radius %.3g m); one contact on the smallest / largest disk: 2/sqrt(k/m) = %.4g / %.4g s; skin %.4g "
                 "m; %llu pair-list rebuilds; %zu contacts; potential released %.4g J, kinetic now %.3g J, imbalance "

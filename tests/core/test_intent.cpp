@@ -64,7 +64,7 @@ TEST(Intent, SetMaterialRefreshesMassesAndRebuildsOnlyForTheAutomaticStep) {
         const double mass = body(s, 0).m;
         Material m = s.materials().materials[0];
         m.density *= 3.0;
-        m.friction = 0.0;
+        m["friction"] = 0.0;
         s.set_material(0, m);
         // m = rho pi r^2: the factor 3 exactly (one rounding of the product).
         EXPECT_NEAR(body(s, 0).m, 3.0 * mass, 1e-15 * mass);

@@ -50,9 +50,9 @@ Scene make(const Packing& p, Vec2 centre, double angle) {
     // |F_x| sign(v_x), so it is not rotation invariant by definition. Viscous
     // damping, along the contact normal, is.
     Material grain;   // mu 0.5, shear springs on
-    grain.damping_ratio = 0.1;
+    grain["damping_ratio"] = 0.1;
     Material wall;
-    wall.friction = 0.3;
+    wall["friction"] = 0.3;
     Scene s(set);
     s.add_material(grain);
     s.add_material(wall);

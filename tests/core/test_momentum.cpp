@@ -18,7 +18,7 @@ namespace {
 // all free bodies, colliding over and over.
 Scene ring_of_gas(double damping_ratio) {
     Material gas, ring;   // both frictional (mu 0.5)
-    gas.damping_ratio = ring.damping_ratio = damping_ratio;
+    gas["damping_ratio"] = ring["damping_ratio"] = damping_ratio;
     ring.density = 1000.0 * gas.density;
     LatticeDef def;
     def.nx = def.ny = 12;

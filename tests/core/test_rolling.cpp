@@ -38,9 +38,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 // mu_r and the body's rolling stiffness kr (0: the contact uses k_s R_r^2).
 Material rolling_material(double mu_r, double kr) {
     Material m;
-    m.friction = 1.0;
-    m.rolling_friction = mu_r;
-    m.rolling_stiffness = kr;
+    m["friction"] = 1.0;
+    m["rolling_friction"] = mu_r;
+    m["rolling_stiffness"] = kr;
     return m;
 }
 
@@ -64,7 +64,7 @@ Floor floor_scene(const SceneSettings& settings, const Material& disk, const Mat
     f.mass = disk_mass(disk.density, kR);
     f.inertia = disk_inertia(disk.density, kR);
     f.weight = f.mass * kG;
-    const double overlap = f.weight / series_k(disk.kn, wall.kn);
+    const double overlap = f.weight / series_k(disk["kn"], wall["kn"]);
     f.arm = kR - 0.5 * overlap;
     DiskDef d;
     d.y = kR - overlap, d.radius = kR, d.vx = vx, d.omega = omega, d.material = 0;
@@ -131,7 +131,7 @@ TEST(Rolling, StaticRotationUnderTorqueBelowCapStiffnessesInSeries) {
 TEST(Rolling, StaticRotationUnderTorqueBelowCapDefaultStiffness) {
     // Default k_r = k_s R_r^2: the pair's k_s (in series) and R_r = r against a wall.
     const Material m;
-    expect_static_rotation(0.0, 0.0, series_k(m.ks, m.ks) * kR * kR, "default k_r = k_s R_r^2");
+    expect_static_rotation(0.0, 0.0, series_k(m["ks"], m["ks"]) * kR * kR, "default k_r = k_s R_r^2");
 }
 
 // --- 2. Above the cap: rolling dissipation mu_r R_r F_n per radian --------------
@@ -241,7 +241,7 @@ TEST(Rolling, ElasticRollingSpringConservesEnergy) {
     Floor f = floor_scene(set, disk, wall, -w0 * probe.arm, w0);
     const double cap = mu_r * kR * f.weight;
     const double e_rock = 0.5 * (f.mass * w0 * w0 * f.arm * f.arm + f.inertia * w0 * w0);
-    const double omega = slow_mode_omega(f.mass, f.inertia, series_k(disk.ks, wall.ks), kr, f.arm);
+    const double omega = slow_mode_omega(f.mass, f.inertia, series_k(disk["ks"], wall["ks"]), kr, f.arm);
     f.scene.step(1);   // the first tracked step sets the reference
     const double e0 = f.scene.energy().initial_stored;
     double worst = 0.0, peak = 0.0, last_angle = angle_of(f.scene, f.id);
@@ -287,8 +287,8 @@ TEST(Rolling, ElasticRollingSpringConservesEnergy) {
 // stiffer than the normal springs (k_n / m ~ 5e10 s^-2): the rolling rows set the step.
 Material rl_material() {
     Material m;
-    m.density = 2650.0, m.kn = 5e8, m.ks = 2.5e8, m.friction = 0.5;
-    m.rolling_friction = 0.14, m.rolling_stiffness = 500.0;
+    m.density = 2650.0, m["kn"] = 5e8, m["ks"] = 2.5e8, m["friction"] = 0.5;
+    m["rolling_friction"] = 0.14, m["rolling_stiffness"] = 500.0;
     return m;
 }
 
@@ -297,7 +297,7 @@ Material rl_material() {
 // leapfrog scheme is stable for dt < 2 / omega.
 Scene held_disk_on_wall(const SceneSettings& set, double r) {
     Material m = rl_material();
-    m.friction = 0.0;
+    m["friction"] = 0.0;
     Scene s(set);
     s.add_material(m);
     DiskDef d;
@@ -321,7 +321,7 @@ double largest_spin(Scene s) {
 TEST(Rolling, AutomaticStepBelowRotationalLimitOfRollingSpring) {
     const Material m = rl_material();
     const double r = 0.75e-3;
-    const double kr = series_k(m.rolling_stiffness, m.rolling_stiffness);   // disk and wall, 500 each
+    const double kr = series_k(m["rolling_stiffness"], m["rolling_stiffness"]);   // disk and wall, 500 each
     const double limit = 2.0 / std::sqrt(kr / disk_inertia(m.density, r));
     SceneSettings automatic;
     automatic.dt_safety = 1.0;   // the automatic step is the bound itself
@@ -414,7 +414,7 @@ TEST(Rolling, DensePackingWithPaperRollingStiffnessStaysBounded) {
     }
     const double run_time = seconds_since(t1);
     const StepBound bound = s.step_bound();
-    const double kr = series_k(m.rolling_stiffness, m.rolling_stiffness);
+    const double kr = series_k(m["rolling_stiffness"], m["rolling_stiffness"]);
     const double single = 2.0 / std::sqrt(kr / disk_inertia(m.density, r_lo));
     std::printf("%zu disks, radii %.4g - %.4g m, box %.4g m; %zu contacts before, %zu after; build %.2f s, "
                 "1e6 steps %.2f s\n",
@@ -517,7 +517,7 @@ TEST(Rolling, EquivalentRollingFrictionAgainstQuadratureOfUnionArea) {
 TEST(Rolling, EffectMaskHasRollingOnlyWhenSomeMaterialHasRollingFriction) {
     Scene s;
     Material plain, stiff_only;
-    stiff_only.rolling_stiffness = 500.0;   // a stiffness without friction does not switch rolling on
+    stiff_only["rolling_stiffness"] = 500.0;   // a stiffness without friction does not switch rolling on
     s.add_material(plain);
     s.add_material(stiff_only);
     DiskDef a, b;
@@ -528,7 +528,7 @@ TEST(Rolling, EffectMaskHasRollingOnlyWhenSomeMaterialHasRollingFriction) {
     EXPECT_FALSE(has(s.effects(), kRolling)) << "mu_r = 0 everywhere";
     EXPECT_TRUE(has(s.effects(), kFriction));
     Material rough = plain;
-    rough.rolling_friction = 0.1;
+    rough["rolling_friction"] = 0.1;
     s.add_material(rough);   // used by no body yet: the mask follows the materials
     EXPECT_TRUE(has(s.effects(), kRolling)) << "one material with mu_r > 0";
     s.set_material(2, plain);
@@ -549,7 +549,7 @@ Scene rolling_packing(double skin, double dt) {
     SceneSettings set;
     set.dt = dt, set.skin = skin;
     Material m = rl_material();
-    m.rolling_friction = 5.0;
+    m["rolling_friction"] = 5.0;
     LatticeDef def;
     def.nx = def.ny = 8;
     def.overlap = 0.03;
@@ -623,7 +623,7 @@ TEST(Rolling, RollingTorqueSurvivesPairListRebuilds) {
                 dt, static_cast<unsigned long long>(small.steps()),
                 static_cast<unsigned long long>(small.stage_times().rebuilds),
                 static_cast<unsigned long long>(large.stage_times().rebuilds), ml.size(), elastic, m_max,
-                m.rolling_stiffness);
+                m["rolling_stiffness"]);
     report("max rolling torque difference / max rolling torque", dm / m_max, 0.0, 1e-9);
     report("max position difference / r", dx, 0.0, 1e-9);
     ASSERT_GT(elastic, ml.size() / 2);   // elastic state: a lost torque would show

@@ -182,18 +182,18 @@ TEST(ShearCell, WallFrictionOnATranslatingWall) {
     set.dt = 2e-7;
     Scene s(set);
     Material m;
-    m.kn = 5e8, m.ks = 2.5e8, m.friction = 0.5, m.density = 2650;
+    m["kn"] = 5e8, m["ks"] = 2.5e8, m["friction"] = 0.5, m.density = 2650;
     s.add_material(m);
     const double r = 1e-3, F = 1e3;
     DiskDef d;
-    d.x = 0, d.y = r - F / series_k(m.kn, m.kn), d.radius = r, d.fixity = kFixX | kFixRotation;
+    d.x = 0, d.y = r - F / series_k(m["kn"], m["kn"]), d.radius = r, d.fixity = kFixX | kFixRotation;
     const std::uint32_t id = s.add_disk(d);
     s.set_applied_load(id, {0, -F}, 0);
     WallDef wd;
     wd.a = {-0.1, 0}, wd.b = {0.1, 0};
     const std::uint32_t wall = s.add_wall(wd);
     s.step(20000);   // settle the normal force (damped)
-    const double ks = series_k(m.ks, m.ks);
+    const double ks = series_k(m["ks"], m["ks"]);
     const double v = 1e-3;   // [m/s]
     s.set_wall_motion(wall, wall_velocity({v, 0}));
     const std::uint64_t n = 5000;   // u = 1 um; slip at mu F / ks = 4 um
@@ -206,8 +206,8 @@ TEST(ShearCell, WallFrictionOnATranslatingWall) {
     EXPECT_NEAR(-w.force.x / (ks * u), 1.0, 1e-3);
     EXPECT_NEAR(-w.force.y / F, 1.0, 1e-3);
     s.step(50000);   // u = 11 um: sliding
-    report("sliding shear / (mu F)", -s.walls()[0].force.x / (m.friction * F), 1.0, 1e-3);
-    EXPECT_NEAR(-s.walls()[0].force.x / (m.friction * F), 1.0, 1e-3);
+    report("sliding shear / (mu F)", -s.walls()[0].force.x / (m["friction"] * F), 1.0, 1e-3);
+    EXPECT_NEAR(-s.walls()[0].force.x / (m["friction"] * F), 1.0, 1e-3);
 }
 
 // A side wall of the cell: turning about its pivot while the pivot slides
@@ -222,18 +222,18 @@ TEST(ShearCell, WallShearOnATurningSlidingWall) {
     set.dt = 2e-7;
     Scene s(set);
     Material m;
-    m.kn = 5e8, m.ks = 2.5e8, m.friction = 0.5, m.density = 2650;
+    m["kn"] = 5e8, m["ks"] = 2.5e8, m["friction"] = 0.5, m.density = 2650;
     s.add_material(m);
     const double r = 1e-3, F = 1e3;
     DiskDef d;
-    d.x = -(r - F / series_k(m.kn, m.kn)), d.y = 0, d.radius = r, d.fixity = kFixY | kFixRotation;
+    d.x = -(r - F / series_k(m["kn"], m["kn"])), d.y = 0, d.radius = r, d.fixity = kFixY | kFixRotation;
     const std::uint32_t id = s.add_disk(d);
     s.set_applied_load(id, {F, 0}, 0);
     WallDef wd;
     wd.a = {0, -0.1}, wd.b = {0, 0.1}, wd.pivot = Vec2{0, -0.02};
     const std::uint32_t wall = s.add_wall(wd);
     s.step(20000);
-    const double ks = series_k(m.ks, m.ks), v = 1e-3;
+    const double ks = series_k(m["ks"], m["ks"]), v = 1e-3;
     // Turning by 1e-5 rad over the test: the contact's normal tilts by that much.
     const std::uint64_t n = 5000;
     const double omega = 1e-5 / (double(n) * set.dt);
@@ -253,9 +253,9 @@ TEST(ShearCell, WallShearOnATurningSlidingWall) {
     const double expected_moment = -F * (0.0 - (-0.02 + u));
     EXPECT_NEAR(w.moment / expected_moment, 1.0, 2e-3);
     s.step(60000);
-    report("sliding shear / (mu F)", -s.walls()[0].force.y / (m.friction * F), 1.0, 2e-3);
+    report("sliding shear / (mu F)", -s.walls()[0].force.y / (m["friction"] * F), 1.0, 2e-3);
     // Sliding: mu F_n, with F_n = F to the tilt's cosine and the damped residual.
-    EXPECT_NEAR(-s.walls()[0].force.y / (m.friction * F), 1.0, 2e-3);
+    EXPECT_NEAR(-s.walls()[0].force.y / (m["friction"] * F), 1.0, 2e-3);
 }
 
 }  // namespace

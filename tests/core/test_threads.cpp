@@ -46,8 +46,8 @@ Scene pour(unsigned threads) {
     set.track_energy = true;
     set.threads = threads;
     Material disk;
-    disk.damping_ratio = 0.1;
-    disk.rolling_friction = 0.1;
+    disk["damping_ratio"] = 0.1;
+    disk["rolling_friction"] = 0.1;
     Scene s = gas_box(set, disk, Material{}, 200, 1.0, 21);
     s.set_wall_motion(3, wall_velocity({0.0, -0.2}));
     s.set_adaptive_threads(false);   // every step on all the threads
@@ -79,8 +79,8 @@ Scene clump_bed(unsigned threads) {
     set.threads = threads;
     Scene s(set);
     Material m;
-    m.friction = 0.5;
-    m.rolling_friction = 0.05;
+    m["friction"] = 0.5;
+    m["rolling_friction"] = 0.05;
     const auto mat = s.add_material(m);
     const double w = 0.03, h = 0.04;
     std::uint32_t lid = 0;
@@ -143,9 +143,9 @@ Scene jostling_bed(unsigned threads) {
     set.track_energy = true;
     set.threads = threads;
     Material m;
-    m.friction = 0.5;
-    m.rolling_friction = 0.1;
-    m.damping_ratio = 0.9;   // the clumps land instead of bouncing off
+    m["friction"] = 0.5;
+    m["rolling_friction"] = 0.1;
+    m["damping_ratio"] = 0.9;   // the clumps land instead of bouncing off
     LatticeDef lattice;
     lattice.nx = 24;
     lattice.ny = 16;

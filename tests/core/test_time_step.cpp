@@ -18,7 +18,7 @@ namespace {
 
 Material mat(double density, double kn, double ks, double mu) {
     Material m;
-    m.density = density, m.kn = kn, m.ks = ks, m.friction = mu;
+    m.density = density, m["kn"] = kn, m["ks"] = ks, m["friction"] = mu;
     return m;
 }
 
@@ -47,8 +47,8 @@ void two_disks(double mu, const char* label) {
     const double ma = disk_mass(m1.density, r1), mb = disk_mass(m2.density, r2);
     const double ia = disk_inertia(m1.density, r1), ib = disk_inertia(m2.density, r2);
     const double ba = r1 - 0.5 * overlap, bb = r2 - 0.5 * overlap;
-    const double wn2 = series_k(m1.kn, m2.kn) * (1 / ma + 1 / mb);
-    const double ws2 = mu > 0 ? series_k(m1.ks, m2.ks) * (1 / ma + 1 / mb + ba * ba / ia + bb * bb / ib) : 0.0;
+    const double wn2 = series_k(m1["kn"], m2["kn"]) * (1 / ma + 1 / mb);
+    const double ws2 = mu > 0 ? series_k(m1["ks"], m2["ks"]) * (1 / ma + 1 / mb + ba * ba / ia + bb * bb / ib) : 0.0;
     std::printf("omega_normal %.6g, omega_shear %.6g rad/s\n", std::sqrt(wn2), std::sqrt(ws2));
     if (mu > 0) {
         EXPECT_GT(ws2, wn2);   // here the shear-rotation mode is the stiffer one
@@ -72,8 +72,8 @@ void disk_on_wall(double mu, const char* label) {
     w.a = {-1, 0}, w.b = {1, 0}, w.material = 1;
     s.add_wall(w);
     const double m = disk_mass(md.density, r), i = disk_inertia(md.density, r), b = r - 0.5 * overlap;
-    const double wn2 = series_k(md.kn, mw.kn) / m;
-    const double ws2 = mu > 0 ? series_k(md.ks, mw.ks) * (1 / m + b * b / i) : 0.0;
+    const double wn2 = series_k(md["kn"], mw["kn"]) / m;
+    const double ws2 = mu > 0 ? series_k(md["ks"], mw["ks"]) * (1 / m + b * b / i) : 0.0;
     expect_bound(s, std::sqrt(std::max(wn2, ws2)), label);
 }
 
@@ -92,14 +92,14 @@ struct Pressed {
 
 Pressed pressed_theory(double z) {
     const Material m;
-    const double omega = std::sqrt(2.0 * series_k(m.kn, m.kn) / disk_mass(m.density, 1e-3));
+    const double omega = std::sqrt(2.0 * series_k(m["kn"], m["kn"]) / disk_mass(m.density, 1e-3));
     const double zeta = std::sqrt(2.0) * z;
     return {omega, 2.0 / omega * (std::sqrt(1.0 + zeta * zeta) - zeta)};
 }
 
 Scene pressed_disk(double z, const SceneSettings& set) {
     Material m;
-    m.friction = 0.0, m.damping_ratio = z;
+    m["friction"] = 0.0, m["damping_ratio"] = z;
     const double r = 1e-3, overlap = 1e-6;
     Scene s(set);
     s.add_material(m);
@@ -163,7 +163,7 @@ TEST(TimeStep, TwoDampedDisks) {
     // (2 / omega)(sqrt(1 + z^2) - z) with omega^2 = k (1/m1 + 1/m2).
     const double z = 0.5, r1 = 1e-3, r2 = 1.5e-3;
     Material m;
-    m.friction = 0.0, m.damping_ratio = z;
+    m["friction"] = 0.0, m["damping_ratio"] = z;
     Scene s;
     s.add_material(m);
     DiskDef a, b;
@@ -171,7 +171,7 @@ TEST(TimeStep, TwoDampedDisks) {
     s.add_disk(a);
     s.add_disk(b);
     const double m1 = disk_mass(m.density, r1), m2 = disk_mass(m.density, r2);
-    const double omega = std::sqrt(series_k(m.kn, m.kn) * (1 / m1 + 1 / m2));
+    const double omega = std::sqrt(series_k(m["kn"], m["kn"]) * (1 / m1 + 1 / m2));
     const double limit = 2.0 / omega * (std::sqrt(1 + z * z) - z);
     const double bound = s.step_bound().critical_dt;
     report("two damped disks: critical_dt / limit", bound / limit, 1.0, 0.0);

@@ -27,6 +27,22 @@ struct Reference {
 };
 
 // Body columns: free disks by row, then clumps; x, y, theta each.
+
+// The linear model's pair coefficients from the two materials, computed here
+// (PFC's mixing: stiffnesses in series, the smaller friction), independently
+// of the engine's model layer.
+struct LinearPair {
+    double kn, ks, friction, rolling_friction, rolling_k;
+    double kr(double rr) const { return rolling_k > 0 ? rolling_k : ks * rr * rr; }
+};
+LinearPair linear_pair(const Material& a, const Material& b) {
+    auto series = [](double x, double y) { return x * y / (x + y); };
+    const double ra = a["rolling_stiffness"], rb = b["rolling_stiffness"];
+    return {series(a["kn"], b["kn"]), (a["ks"] > 0 && b["ks"] > 0) ? series(a["ks"], b["ks"]) : 0.0,
+            std::min(a["friction"], b["friction"]), std::min(a["rolling_friction"], b["rolling_friction"]),
+            (ra > 0 && rb > 0) ? series(ra, rb) : std::max(ra, rb)};
+}
+
 Reference reference_eigenvalue(const Scene& s) {
     const DiskStore& d = s.disks();
     const ClumpStore& c = s.clumps();
@@ -63,12 +79,12 @@ Reference reference_eigenvalue(const Scene& s) {
         const Vec2 nrm = (1.0 / dist) * (cb - ca);
         const Vec2 point = ca + (A.r - 0.5 * overlap) * nrm;
         const End a = end_of(p.i), b = end_of(p.j);
-        const PairCoefficients& pc = mats.pair(A.mat, B.mat);
+        const LinearPair pc = linear_pair(mats.materials[A.mat], mats.materials[B.mat]);
         add(pc.kn, nrm, point, a, &b, 0.0, 0.0);
         if (pc.friction > 0) add(pc.ks, perp(nrm), point, a, &b, 0.0, 0.0);
         // Rolling: a pure relative rotation, direction zero, turn 1 on each end.
         if (pc.rolling_friction > 0)
-            add(rolling_stiffness(pc, A.r * B.r / (A.r + B.r)), {0.0, 0.0}, point, a, &b, 1.0, 1.0);
+            add(pc.kr(A.r * B.r / (A.r + B.r)), {0.0, 0.0}, point, a, &b, 1.0, 1.0);
     }
     for (const WallPair& p : s.wall_pairs().pairs) {
         const DiskKin& D = d.kin[p.disk];
@@ -80,10 +96,10 @@ Reference reference_eigenvalue(const Scene& s) {
         const Vec2 nrm = (1.0 / dist) * (q - centre);
         const Vec2 point = centre + (D.r - 0.5 * (D.r - dist)) * nrm;   // the lever arm r - overlap / 2
         const End a = end_of(p.disk);
-        const PairCoefficients& pc = mats.pair(D.mat, w.mat);
+        const LinearPair pc = linear_pair(mats.materials[D.mat], mats.materials[w.mat]);
         add(pc.kn, nrm, point, a, nullptr, 0.0, 0.0);
         if (pc.friction > 0) add(pc.ks, perp(nrm), point, a, nullptr, 0.0, 0.0);
-        if (pc.rolling_friction > 0) add(rolling_stiffness(pc, D.r), {0.0, 0.0}, point, a, nullptr, 1.0, 0.0);
+        if (pc.rolling_friction > 0) add(pc.kr(D.r), {0.0, 0.0}, point, a, nullptr, 1.0, 0.0);
     }
     Reference out;
     out.omega2_network = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(k, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
@@ -107,9 +123,9 @@ void expect_tight(Scene& s, double tight, const char* label) {
 
 Scene lattice_packing(double mu, double mu_r, std::uint64_t seed) {
     Material grain;
-    grain.friction = mu, grain.rolling_friction = mu_r;
+    grain["friction"] = mu, grain["rolling_friction"] = mu_r;
     Material wall;
-    wall.kn = 1e9, wall.ks = 5e8, wall.friction = mu;
+    wall["kn"] = 1e9, wall["ks"] = 5e8, wall["friction"] = mu;
     LatticeDef def;
     def.nx = def.ny = 14;
     def.overlap = 0.3;   // radii 1-1.3 mm on a 2 mm lattice: polydisperse, many pairs

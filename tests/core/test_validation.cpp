@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include "core/archive.hpp"
 #include "core/error.hpp"
+#include "core/state_hash.hpp"
 #include "scenes.hpp"
 
 namespace grainlab::testing {
@@ -37,12 +39,64 @@ TEST(Validation, NegativeRadiusNamesRadius) {
 TEST(Validation, MaterialFieldsAreNamed) {
     Scene s;
     Material m;
-    m.kn = 0.0;
+    m["kn"] = 0.0;
     EXPECT_MENTIONS(error_of([&] { s.add_material(m); }), "kn");
     m = Material{};
-    m.friction = -0.1;
+    m["friction"] = -0.1;
     EXPECT_MENTIONS(error_of([&] { s.add_material(m); }), "friction");
     EXPECT_EQ(s.materials().size(), 0u);
+}
+
+// Contact models: an unknown model or parameter names what is wrong and lists
+// what there is; each declared check is applied; one model per scene.
+TEST(Validation, ContactModelErrorsListTheValidNames) {
+    Scene s;
+    Material m;
+    m.model = "no_such_model";
+    const std::string unknown = error_of([&] { s.add_material(m, "scene:material"); });
+    EXPECT_MENTIONS(unknown, "scene:material");
+    EXPECT_MENTIONS(unknown, "no_such_model");
+    for (const ContactModel* model : contact_models()) EXPECT_MENTIONS(unknown, model->name);
+    Material linear;
+    const std::string param = error_of([&] { linear["young"] = 1e9; });
+    EXPECT_MENTIONS(param, "young");
+    for (const ParamSpec& p : linear.contact_model().params) EXPECT_MENTIONS(param, p.name);
+    // Every declared check: a value outside it is refused, naming the parameter and the rule.
+    for (const ParamSpec& p : linear.contact_model().params) {
+        Material bad;
+        bad[p.name] = p.check == Check::kFraction ? 1.0 : -1.0;
+        const std::string e = error_of([&] { s.add_material(bad); });
+        EXPECT_MENTIONS(e, p.name);
+        EXPECT_MENTIONS(e, describe(p.check));
+    }
+    EXPECT_EQ(s.materials().size(), 0u);
+}
+
+// A checkpoint from before the contact models (no model name, the per-pair
+// normal force absent) loads as the linear model with its 6 values, and steps
+// on to the same state as the scene it was saved from.
+TEST(Validation, CheckpointWithoutModelNameLoadsAsLinear) {
+    Scene s;
+    Material m;
+    m["kn"] = 1e6, m["friction"] = 0.3;
+    s.add_material(m);
+    DiskDef d;
+    d.radius = 1e-3;
+    s.add_disk(d);
+    d.x = 1.9e-3;
+    s.add_disk(d);
+    s.step(3);
+    Archive a = save_scene(s);
+    a.texts.erase("materials.0.model");
+    a.blobs.erase("disk_pairs.normal");
+    a.blobs.erase("wall_pairs.normal");
+    std::unique_ptr<Scene> old = load_scene(a);
+    EXPECT_EQ(old->materials().materials[0].model, "linear");
+    EXPECT_EQ(old->materials().materials[0]["kn"], 1e6);
+    EXPECT_EQ(old->materials().materials[0]["friction"], 0.3);
+    s.step(5);
+    old->step(5);
+    EXPECT_EQ(state_hash(*old), state_hash(s));
 }
 
 TEST(Validation, RemovedBodyIdSaysWasRemoved) {

@@ -31,15 +31,15 @@ FloorScene floor_scene(const SceneSettings& set, Material disk, Material wall, d
     w.a = {-1.0, 0.0}, w.b = {1.0, 0.0}, w.material = 1;
     f.scene.add_wall(w);
     f.mass = disk_mass(disk.density, kR);
-    f.kn = series_k(disk.kn, wall.kn);
+    f.kn = series_k(disk["kn"], wall["kn"]);
     return f;
 }
 
 void expect_rest_overlap(SceneSettings set, double damping_ratio, const char* label) {
     Material disk, wall;
-    disk.friction = wall.friction = 0.0;
-    disk.kn = 5e8, wall.kn = 1e9;   // different, so that the series combination matters
-    disk.damping_ratio = wall.damping_ratio = damping_ratio;
+    disk["friction"] = wall["friction"] = 0.0;
+    disk["kn"] = 5e8, wall["kn"] = 1e9;   // different, so that the series combination matters
+    disk["damping_ratio"] = wall["damping_ratio"] = damping_ratio;
     set.gravity = {0.0, -kG};
     FloorScene f = floor_scene(set, disk, wall, 0.0, 0.0);
     f.scene.step(5000);   // > 500 periods of the contact oscillation
@@ -67,7 +67,7 @@ TEST(WallContact, RestingOverlapWithViscousDamping) {
 
 Material frictional(double mu) {
     Material m;
-    m.friction = mu;
+    m["friction"] = mu;
     return m;
 }
 
