@@ -160,7 +160,8 @@ StepBound Scene::step_bound() {
 }
 
 StepBound Scene::compute_bound() const {
-    return critical_step(disks_, clumps_, walls_, materials_, disk_pairs_, wall_pairs_, settings_.local_damping);
+    return critical_step(disks_, clumps_, walls_, materials_, disk_pairs_, wall_pairs_, settings_.local_damping,
+                         skin_);
 }
 
 bool Scene::needs_rebuild(double max_disk_d2) const {

@@ -179,7 +179,7 @@ double twin_stiffness(const MaterialTable& materials, const DiskKin& d, double o
 
 StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const std::vector<Wall>& walls,
                         const MaterialTable& materials, const DiskPairs& disk_pairs, const WallPairs& wall_pairs,
-                        double local_damping) {
+                        double local_damping, double overlap_margin) {
     const std::size_t n = disks.size(), bodies = n + clumps.size();
     BlockNetwork stiffness(bodies);
     // The dashpot matrix, built like the normal stiffness with c = 2 z
@@ -188,9 +188,10 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
     // A pair's stiffnesses come from its contact model (pair_stiffness).
     const ContactModel& model = materials.model();
     // Adds one contact acting at `point`; `b` is null for a wall contact.
-    auto add_contact = [&](const PairCoefficients& c, const ContactGeometry& g, Vec2 point, const Body& a,
+    auto add_contact = [&](const PairCoefficients& c, ContactGeometry g, Vec2 point, const Body& a,
                            const Body* b) {
         const long bi = b ? b->index : -1;
+        g.overlap = std::max(g.overlap, 0.0) + overlap_margin;
         const PairStiffness k = pair_stiffness(model, c, g);
         const unsigned laws = model.effects(c);
         const Vec3 un = direction_row(g.n, point, a), vn = b ? negated(direction_row(g.n, point, *b)) : Vec3{};
@@ -237,10 +238,10 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
     };
     for (std::size_t k = 0; k < n; ++k)
         if (disks.clump[k] == kNoClump)
-            floor(twin_stiffness(materials, disks.kin[k], 0.0), disks.inv_mass[k], disks.id[k]);
+            floor(twin_stiffness(materials, disks.kin[k], overlap_margin), disks.inv_mass[k], disks.id[k]);
     for (std::size_t c = 0; c < clumps.size(); ++c) {
         const DiskKin& member = disks.kin[clumps.member_row[clumps.first[c]]];
-        floor(twin_stiffness(materials, member, 0.0), clumps.inv_mass[c], clumps.id[c]);
+        floor(twin_stiffness(materials, member, overlap_margin), clumps.inv_mass[c], clumps.id[c]);
     }
     // Local damping's worst case (core/time_step.hpp): forces up to (1 + alpha) F.
     const double damping_scale = 1.0 + local_damping;

@@ -37,8 +37,12 @@ struct StepBound {
 // rolling on a floor under a torque diverged at 0.8 of the undamped step
 // limit with alpha 0.7 (tests/core/test_rolling.cpp): the scalar bound used
 // before was loose enough to hide this only where it was loose.
+//
+// A stiffness that grows with the overlap (Hertz) enters at the largest
+// overlap the pair can reach before the next rebuild: its overlap now plus
+// `overlap_margin` (the skin: no pair closes by more before a rebuild).
 StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const std::vector<Wall>& walls,
                         const MaterialTable& materials, const DiskPairs& disk_pairs, const WallPairs& wall_pairs,
-                        double local_damping = 0.0);
+                        double local_damping = 0.0, double overlap_margin = 0.0);
 
 }  // namespace grainlab
