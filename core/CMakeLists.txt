@@ -10,6 +10,7 @@ add_library(grainlab_core STATIC
   contact_kernels.cpp
   contact_model.cpp
   contact_models.cpp
+  model_hertz_mindlin.cpp
   model_linear.cpp
   disks.cpp
   field_measure.cpp

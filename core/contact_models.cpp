@@ -4,7 +4,7 @@
 namespace grainlab {
 
 const std::vector<const ContactModel*>& contact_models() {
-    static const std::vector<const ContactModel*> models = {&linear_model()};
+    static const std::vector<const ContactModel*> models = {&linear_model(), &hertz_mindlin_model()};
     return models;
 }
 

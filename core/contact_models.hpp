@@ -7,5 +7,6 @@
 namespace grainlab {
 
 const ContactModel& linear_model();
+const ContactModel& hertz_mindlin_model();
 
 }  // namespace grainlab
