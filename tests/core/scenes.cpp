@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <gtest/gtest.h>
+
 #include "core/fill.hpp"
 #include "core/random.hpp"
 
@@ -179,6 +181,45 @@ std::vector<Vec2> engine_loads(const Scene& scene, std::vector<Vec2>* wall_force
         f[k] = (q.m / probe.dt()) * Vec2{q.vx, q.vy};
     }
     return f;
+}
+
+BinaryCollision binary_collision(const Material& m1, const Material& m2, double r1, double r2, double v0, double gap,
+                                 const SceneSettings& set) {
+    const Vec2 n{std::cos(0.4), std::sin(0.4)};
+    Scene s(set);
+    s.add_material(m1);
+    s.add_material(m2);
+    DiskDef a, b;
+    a.x = 0.1, a.y = -0.2, a.radius = r1, a.material = 0;
+    a.vx = 0.5 * v0 * n.x, a.vy = 0.5 * v0 * n.y;
+    const Vec2 pb = Vec2{a.x, a.y} + (r1 + r2 + gap) * n;
+    b.x = pb.x, b.y = pb.y, b.radius = r2, b.material = 1;
+    b.vx = -0.5 * v0 * n.x, b.vy = -0.5 * v0 * n.y;
+    const std::uint32_t ia = s.add_disk(a), ib = s.add_disk(b);
+    auto overlap = [&] {
+        const DiskKin& p = body(s, ia);
+        const DiskKin& q = body(s, ib);
+        return r1 + r2 - std::hypot(q.x - p.x, q.y - p.y);
+    };
+    double prev = overlap(), t_prev = s.time(), t_in = -1.0, t_out = -1.0;
+    for (int n_step = 0; n_step < 100000 && t_out < 0; ++n_step) {
+        s.step();
+        const double cur = overlap(), t = s.time();
+        if (prev <= 0 && cur > 0) t_in = t_prev + (t - t_prev) * (-prev) / (cur - prev);
+        if (prev > 0 && cur <= 0 && t_in >= 0) t_out = t_prev + (t - t_prev) * prev / (prev - cur);
+        prev = cur, t_prev = t;
+    }
+    EXPECT_GE(t_in, 0.0);
+    EXPECT_GE(t_out, 0.0);
+    s.step(10);   // well separated: velocities are final
+    const DiskKin& p = body(s, ia);
+    const DiskKin& q = body(s, ib);
+    BinaryCollision out;
+    out.duration = t_out - t_in;
+    out.restitution = -((p.vx - q.vx) * n.x + (p.vy - q.vy) * n.y) / v0;
+    out.imbalance = s.energy().imbalance();
+    out.viscous = s.energy().viscous_damping;
+    return out;
 }
 
 void report(const char* what, double measured, double reference, double tolerance) {

@@ -110,6 +110,19 @@ std::vector<Vec2> reference_normal_loads(const Scene& scene, const std::vector<R
 // `wall_forces` receives the force of the bodies on each wall in that step.
 std::vector<Vec2> engine_loads(const Scene& scene, std::vector<Vec2>* wall_forces = nullptr);
 
+// A head-on collision of two free disks (materials m1, m2 as materials 0 and
+// 1; radii r1, r2) approaching along an oblique line (both coordinates take
+// part) at relative speed v0 from a gap `gap`, stepped with `set` until the
+// overlap returns to zero, then 10 steps more. The duration interpolates the
+// entry and exit linearly (positions move linearly while no force acts);
+// the restitution is -(relative normal velocity after) / v0.
+struct BinaryCollision {
+    double duration = 0.0, restitution = 0.0;
+    double imbalance = 0.0, viscous = 0.0;   // the energy ledger after it
+};
+BinaryCollision binary_collision(const Material& m1, const Material& m2, double r1, double r2, double v0, double gap,
+                                 const SceneSettings& set);
+
 // Prints "[measured] what: value vs reference (tolerance)" so the log of a
 // run carries the numbers the assertions compared.
 void report(const char* what, double measured, double reference, double tolerance);

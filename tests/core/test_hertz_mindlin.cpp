@@ -85,42 +85,14 @@ Collision collide(double z) {
     out.hertz_duration = 2.0 * integral * delta_max / v0;
     out.reference = integrate(ms, es, rs, z, v0, out.hertz_duration);
 
-    const Vec2 n{std::cos(0.4), std::sin(0.4)};   // oblique: both coordinates take part
     SceneSettings set;
     set.dt = out.hertz_duration / 2000.0;
     set.track_energy = true;
-    Scene s(set);
-    s.add_material(m1);
-    s.add_material(m2);
-    DiskDef a, b;
-    a.x = 0.1, a.y = -0.2, a.radius = r1, a.material = 0;
-    a.vx = 0.5 * v0 * n.x, a.vy = 0.5 * v0 * n.y;
-    const Vec2 pb = Vec2{a.x, a.y} + (r1 + r2 + gap) * n;
-    b.x = pb.x, b.y = pb.y, b.radius = r2, b.material = 1;
-    b.vx = -0.5 * v0 * n.x, b.vy = -0.5 * v0 * n.y;
-    const std::uint32_t ia = s.add_disk(a), ib = s.add_disk(b);
-    auto overlap = [&] {
-        const DiskKin& p = body(s, ia);
-        const DiskKin& q = body(s, ib);
-        return r1 + r2 - std::hypot(q.x - p.x, q.y - p.y);
-    };
-    double prev = overlap(), t_prev = s.time(), t_in = -1.0, t_out = -1.0;
-    for (int k = 0; k < 100000 && t_out < 0; ++k) {
-        s.step();
-        const double cur = overlap(), t = s.time();
-        if (prev <= 0 && cur > 0) t_in = t_prev + (t - t_prev) * (-prev) / (cur - prev);
-        if (prev > 0 && cur <= 0 && t_in >= 0) t_out = t_prev + (t - t_prev) * prev / (prev - cur);
-        prev = cur, t_prev = t;
-    }
-    EXPECT_GE(t_in, 0.0);
-    EXPECT_GE(t_out, 0.0);
-    s.step(10);
-    const DiskKin& p = body(s, ia);
-    const DiskKin& q = body(s, ib);
-    out.duration = t_out - t_in;
-    out.restitution = -((p.vx - q.vx) * n.x + (p.vy - q.vy) * n.y) / v0;
-    out.imbalance = s.energy().imbalance();
-    out.viscous = s.energy().viscous_damping;
+    const BinaryCollision c = binary_collision(m1, m2, r1, r2, v0, gap, set);
+    out.duration = c.duration;
+    out.restitution = c.restitution;
+    out.imbalance = c.imbalance;
+    out.viscous = c.viscous;
     out.kinetic_before = 0.5 * ms * v0 * v0;
     return out;
 }
