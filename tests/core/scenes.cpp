@@ -222,6 +222,29 @@ BinaryCollision binary_collision(const Material& m1, const Material& m2, double 
     return out;
 }
 
+Scene disk_between_walls(const Material& material, double r, double overlap, const SceneSettings& set) {
+    Scene s(set);
+    s.add_material(material);
+    DiskDef d;
+    d.x = 1e-12, d.radius = r;
+    s.add_disk(d);
+    WallDef left, right;
+    left.a = {-(r - overlap), -1}, left.b = {-(r - overlap), 1};
+    right.a = {r - overlap, 1}, right.b = {r - overlap, -1};
+    s.add_wall(left);
+    s.add_wall(right);
+    return s;
+}
+
+double largest_excursion(Scene s, int steps) {
+    double worst = 0.0;
+    for (int k = 0; k < steps; ++k) {
+        s.step();
+        worst = std::max(worst, std::fabs(s.disks().kin[0].x) / 1e-12);
+    }
+    return worst;
+}
+
 void report(const char* what, double measured, double reference, double tolerance) {
     if (reference != 0.0)
         std::printf("[measured] %s: %.10g vs %.10g (relative deviation %.3g, tolerance %.3g)\n", what, measured,

@@ -125,6 +125,13 @@ BinaryCollision binary_collision(const Material& m1, const Material& m2, double 
 
 // Prints "[measured] what: value vs reference (tolerance)" so the log of a
 // run carries the numbers the assertions compared.
+// A disk of `material` and radius r between two parallel walls x = -(r - overlap)
+// and x = r - overlap, pressed by `overlap` on each, its centre 1e-12 m off the
+// equilibrium: the stability limit's test case (one mode, no coupling).
+Scene disk_between_walls(const Material& material, double r, double overlap, const SceneSettings& set);
+// Largest |x| of that disk over `steps` steps, in units of the initial 1e-12 m offset.
+double largest_excursion(Scene s, int steps);
+
 void report(const char* what, double measured, double reference, double tolerance);
 
 // Plain sums over the current state (velocities as stored).

@@ -13,13 +13,11 @@
 namespace grainlab::testing {
 namespace {
 
-struct CollisionResult {
-    double duration = 0.0;      // overlap > 0, entry and exit interpolated [s]
-    double restitution = 0.0;   // -(relative normal velocity after) / (before)
+// The collision as measured (duration with entry and exit interpolated,
+// restitution, the ledger after it) and the theory's.
+struct CollisionResult : BinaryCollision {
     double theory_duration = 0.0;
     double theory_restitution = 0.0;
-    double imbalance = 0.0;      // energy ledger after the collision
-    double viscous = 0.0;
     double kinetic_before = 0.0;
 };
 
@@ -39,11 +37,7 @@ CollisionResult collide(double z) {
     SceneSettings set;
     set.dt = kPi * std::sqrt(m_eff / k) / 500.0;   // 500 steps per undamped contact
     set.track_energy = true;
-    const BinaryCollision c = binary_collision(m1, m2, r1, r2, v0, gap, set);
-    out.duration = c.duration;
-    out.restitution = c.restitution;
-    out.imbalance = c.imbalance;
-    out.viscous = c.viscous;
+    static_cast<BinaryCollision&>(out) = binary_collision(m1, m2, r1, r2, v0, gap, set);
     out.kinetic_before = 0.5 * m_eff * v0 * v0;   // of the relative motion, all a contact can take
     return out;
 }

@@ -66,9 +66,9 @@ Reference integrate(double m, double es, double rs, double z, double v0, double 
     return {0.0, 0.0};
 }
 
-struct Collision {
-    double duration, restitution, imbalance, viscous, kinetic_before;
-    double hertz_duration;   // undamped closed form
+struct Collision : BinaryCollision {
+    double kinetic_before = 0.0;
+    double hertz_duration = 0.0;   // undamped closed form
     Reference reference;
 };
 
@@ -88,11 +88,7 @@ Collision collide(double z) {
     SceneSettings set;
     set.dt = out.hertz_duration / 2000.0;
     set.track_energy = true;
-    const BinaryCollision c = binary_collision(m1, m2, r1, r2, v0, gap, set);
-    out.duration = c.duration;
-    out.restitution = c.restitution;
-    out.imbalance = c.imbalance;
-    out.viscous = c.viscous;
+    static_cast<BinaryCollision&>(out) = binary_collision(m1, m2, r1, r2, v0, gap, set);
     out.kinetic_before = 0.5 * ms * v0 * v0;
     return out;
 }
@@ -149,33 +145,13 @@ INSTANTIATE_TEST_SUITE_P(Ratios, HertzDamped, ::testing::Values(0.1, 0.3));
 // at the overlap (k_n ~ delta^(1/2): 16x the overlap halves the step), and be
 // sharp: the scheme is bounded just below it and diverges just above.
 Scene pressed(double delta, const SceneSettings& set) {
-    const double r = 1e-3;
-    Scene s(set);
-    s.add_material(hertz(2650.0, 7e10, 0.25));
-    DiskDef d;
-    d.x = 1e-12, d.radius = r;   // 1e-12 m off the equilibrium
-    s.add_disk(d);
-    WallDef left, right;
-    left.a = {-(r - delta), -1}, left.b = {-(r - delta), 1};
-    right.a = {r - delta, 1}, right.b = {r - delta, -1};
-    s.add_wall(left);
-    s.add_wall(right);
-    return s;
+    return disk_between_walls(hertz(2650.0, 7e10, 0.25), 1e-3, delta, set);
 }
 
 double pressed_limit(double delta) {
     const Material m = hertz(2650.0, 7e10, 0.25);
     const double r = 1e-3, kn = 2.0 * e_star(m, m) * std::sqrt(r * delta);
     return 2.0 / std::sqrt(2.0 * kn / disk_mass(m.density, r));
-}
-
-double largest_excursion(Scene s, int steps) {
-    double worst = 0.0;
-    for (int k = 0; k < steps; ++k) {
-        s.step();
-        worst = std::max(worst, std::fabs(s.disks().kin[0].x) / 1e-12);
-    }
-    return worst;
 }
 
 TEST(HertzMindlin, TimeStepFollowsTheStiffnessAtTheOverlap) {

@@ -100,34 +100,13 @@ Pressed pressed_theory(double z) {
 Scene pressed_disk(double z, const SceneSettings& set) {
     Material m;
     m["friction"] = 0.0, m["damping_ratio"] = z;
-    const double r = 1e-3, overlap = 1e-6;
-    Scene s(set);
-    s.add_material(m);
-    DiskDef d;
-    d.x = 1e-12, d.radius = r;   // 1e-12 m off the equilibrium
-    s.add_disk(d);
-    WallDef left, right;
-    left.a = {-(r - overlap), -1}, left.b = {-(r - overlap), 1};
-    right.a = {r - overlap, 1}, right.b = {r - overlap, -1};
-    s.add_wall(left);
-    s.add_wall(right);
-    return s;
-}
-
-// Largest |x| over 400 steps, in units of the initial offset.
-double largest_excursion(Scene s) {
-    double worst = 0.0;
-    for (int k = 0; k < 400; ++k) {
-        s.step();
-        worst = std::max(worst, std::fabs(s.disks().kin[0].x) / 1e-12);
-    }
-    return worst;
+    return disk_between_walls(m, 1e-3, 1e-6, set);
 }
 
 double excursion_at(double z, double dt_factor) {
     SceneSettings set;
     set.dt = dt_factor * pressed_theory(z).limit;
-    return largest_excursion(pressed_disk(z, set));
+    return largest_excursion(pressed_disk(z, set), 400);
 }
 
 TEST(TimeStep, StabilityLimitIsTwoOverOmega) {
@@ -155,7 +134,7 @@ TEST(TimeStep, DampedStabilityLimitAndBound) {
     report("damped: critical_dt / limit", bound / theory.limit, 1.0, 0.0);
     EXPECT_LE(bound, theory.limit * (1.0 + 1e-12));
     EXPECT_GE(bound, 0.5 * theory.limit);
-    EXPECT_LT(largest_excursion(s), 10.0);
+    EXPECT_LT(largest_excursion(s, 400), 10.0);
 }
 
 TEST(TimeStep, TwoDampedDisks) {
