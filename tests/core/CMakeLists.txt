@@ -10,6 +10,7 @@ add_executable(test_core
   test_broad_phase.cpp
   test_clumps.cpp
   test_collision.cpp
+  test_contact_avx512.cpp
   test_hertz_mindlin.cpp
   test_determinism.cpp
   test_energy.cpp

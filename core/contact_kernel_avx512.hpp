@@ -1,0 +1,297 @@
+// The linear model's disk-disk kernel eight pairs at a time with AVX-512, for
+// the variants without energy bookkeeping (core/model_linear.cpp picks it).
+// The one-pair kernel (core/contact_kernel_impl.hpp) waits on a square root
+// and two divisions per pair; here they run eight lanes wide.
+//
+// Two passes over chunks of pairs. First, for eight pairs at once: the two
+// bodies' 64-byte rows, transposed into a register per field; the narrow
+// phase; the linear laws; the pair's history written back; per pair what it
+// puts on its bodies. Then the loads, pair after pair in list order: the same
+// additions in the same order as the one-pair kernel. Every operation is the
+// one GCC 12 makes of the one-pair kernel's source (read off its assembly),
+// multiply-adds fused where it fuses them, so the results are the same to the
+// last bit. tests/core/test_contact_avx512.cpp compares the two on the same
+// pairs: another compiler that contracts differently fails it, and the
+// wide kernel must then follow (or be dropped for that compiler).
+#pragma once
+
+#if defined(__AVX512F__)
+#include "core/integrator_avx512.hpp"   // first: the intrinsics inside its warning suppression
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "core/contact_kernels.hpp"
+#include "core/contact_model.hpp"
+#include "core/contact_normal.hpp"
+#include "core/effects.hpp"
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+namespace grainlab::avx512 {
+
+static_assert(sizeof(PairCoefficients) == 8 * sizeof(double), "the kernel gathers a pair's coefficients as 8 doubles");
+static_assert(sizeof(DiskPair) == 8, "the kernel loads 8 pairs as 8 64-bit lanes");
+
+// The linear model's coefficient slots (core/contact_laws.hpp).
+enum CoefficientSlot : int { kKn = 0, kInvKn = 1, kKs = 2, kInvKs = 3, kMu = 4, kMuR = 5, kKr = 6, kDamping = 7 };
+
+// Pairs per chunk: the per-pair results of one chunk stay in L1.
+constexpr std::size_t kChunk = 128;
+
+// The energy terms of the one-pair kernel's laws (core/contact_laws.hpp),
+// summed in eight lanes: they differ from its sums in round-off (they enter
+// no state).
+struct EnergyLanes {
+    __m512d elastic = _mm512_setzero_pd(), slip = _mm512_setzero_pd(), viscous = _mm512_setzero_pd(),
+            roll = _mm512_setzero_pd();
+    // The slip work of a capped spring update: (sign(trial) s_old + cap) max(|trial| - cap, 0) / (2 k).
+    static __m512d slip_work(__m512d trial, __m512d old, __m512d cap, __m512d inv_k) {
+        const __m512d sign = _mm512_or_pd(_mm512_and_pd(trial, _mm512_set1_pd(-0.0)), _mm512_set1_pd(1.0));
+        const __m512d excess = _mm512_max_pd(_mm512_sub_pd(_mm512_abs_pd(trial), cap), _mm512_setzero_pd());
+        return _mm512_mul_pd(_mm512_mul_pd(_mm512_fmadd_pd(sign, old, cap), excess),
+                             _mm512_mul_pd(_mm512_set1_pd(0.5), inv_k));
+    }
+};
+
+// Pairs [begin, end) of a.pairs. Effects: the bits of E (kFriction, kViscous,
+// kRolling, kTrackEnergy); Defer: the cross-pair variant, the second body's
+// load into a.deferred[k - a.begin].
+template <unsigned E, bool Defer>
+void linear_disk_contacts(const DiskContactArgs& a) {
+    constexpr bool kFric = has(E, kFriction), kVisc = has(E, kViscous), kRoll = has(E, kRolling);
+    constexpr bool kEnergy = has(E, kTrackEnergy);
+    EnergyLanes energy;
+    double* dashpot = a.pairs->dashpot.data();
+    const DiskKin* kin = a.kin;
+    Load* load = a.load;
+    const DiskPair* pairs = a.pairs->pairs.data();
+    double* shear = a.pairs->shear.data();
+    double* rolling = a.pairs->rolling.data();
+    double* normal = a.pairs->normal.data();
+    const double* coeff = &a.coeff[0].normal[0];
+    const bool one_material = a.materials == 1;
+
+    const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
+    const __m512d dt = _mm512_set1_pd(a.dt), coincident = _mm512_set1_pd(kCoincidentFraction);
+    const __m512d sign_bit = _mm512_set1_pd(-0.0);
+    const __m512i low32 = _mm512_set1_epi64(0xffffffff);
+    const __m512i materials = _mm512_set1_epi64(a.materials);
+
+    alignas(64) double out_fx[kChunk], out_fy[kChunk], out_s[kChunk], out_ai[kChunk], out_aj[kChunk],
+        out_m[kChunk];
+    alignas(64) std::uint8_t out_touch[kChunk];
+    alignas(64) std::uint64_t ij[8];
+    // The load of one body, held in registers over its consecutive pairs.
+    constexpr std::uint32_t kNone = 0xffffffffu;
+    std::uint32_t held_row = kNone;
+    double hx = 0.0, hy = 0.0, ht = 0.0;
+
+    for (std::size_t c0 = a.begin; c0 < a.end; c0 += kChunk) {
+        const std::size_t n = std::min(kChunk, a.end - c0);
+        for (std::size_t q0 = 0; q0 < n; q0 += 8) {
+            const std::size_t k = c0 + q0;
+            const unsigned lanes = static_cast<unsigned>(std::min<std::size_t>(8, n - q0));
+            const __mmask8 live = static_cast<__mmask8>((1u << lanes) - 1);
+            // Dead lanes of the last block read row 0 (it exists: there is a pair).
+            _mm512_store_si512(ij, _mm512_maskz_loadu_epi64(live, pairs + k));
+            for (unsigned q = 0; q < 8; ++q) {
+                // The second bodies of the pairs ahead, into the cache (the first
+                // bodies come in row order; the hardware prefetcher follows them).
+                if (k + 32 + q < a.end) {
+                    const std::uint32_t ahead = pairs[k + 32 + q].j;
+                    __builtin_prefetch(kin + ahead, 0);
+                    __builtin_prefetch(load + ahead, 1);
+                }
+            }
+            __m512d A[8], B[8];
+            for (unsigned q = 0; q < 8; ++q) {
+                A[q] = _mm512_load_pd(&kin[ij[q] & 0xffffffffu].x);
+                B[q] = _mm512_load_pd(&kin[ij[q] >> 32].x);
+            }
+            transpose8(A);   // x, y, vx, vy, w, r, m, (mat, fixity)
+            transpose8(B);
+
+            // Narrow phase (core/contact_geometry.hpp, core/contact_normal.hpp).
+            const __m512d dx = _mm512_sub_pd(B[0], A[0]), dy = _mm512_sub_pd(B[1], A[1]);
+            const __m512d d2 = _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy));
+            const __m512d reach = _mm512_add_pd(A[5], B[5]);
+            const __mmask8 touch = _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
+            const __m512d d = _mm512_sqrt_pd(d2);
+            const __mmask8 apart = _mm512_cmp_pd_mask(d, _mm512_mul_pd(reach, coincident), _CMP_GT_OQ);
+            const __m512d inv_d = _mm512_div_pd(one, d);
+            const __m512d nx = _mm512_mask_blend_pd(apart, one, _mm512_mul_pd(dx, inv_d));
+            const __m512d ny = _mm512_mask_blend_pd(apart, zero, _mm512_mul_pd(dy, inv_d));
+            const __m512d overlap = _mm512_sub_pd(reach, _mm512_mask_blend_pd(apart, zero, d));
+            const __m512d arm_i = _mm512_fnmadd_pd(half, overlap, A[5]);
+            const __m512d arm_j = _mm512_fnmadd_pd(half, overlap, B[5]);
+            const __m512d vx = _mm512_sub_pd(A[2], B[2]), vy = _mm512_sub_pd(A[3], B[3]);
+
+            // The pair's coefficients: one material, or gathered by the pair of materials.
+            auto coefficient = [&](int slot) {
+                if (one_material) return _mm512_set1_pd(coeff[slot]);
+                const __m512i mi = _mm512_and_si512(_mm512_castpd_si512(A[7]), low32);
+                const __m512i mj = _mm512_and_si512(_mm512_castpd_si512(B[7]), low32);
+                const __m512i row = _mm512_add_epi64(_mm512_mullo_epi64(mi, materials), mj);
+                const __m512i at = _mm512_add_epi64(_mm512_slli_epi64(row, 3), _mm512_set1_epi64(slot));
+                return _mm512_mask_i64gather_pd(zero, live, at, coeff, 8);
+            };
+
+            // Linear normal spring and dashpot: fe = kn overlap, fn = fe + 2 z sqrt(m_eff kn) vn.
+            const __m512d kn = coefficient(kKn);
+            const __m512d fe = _mm512_mul_pd(kn, overlap);
+            __m512d neg_fn = _mm512_xor_pd(fe, sign_bit);
+            if constexpr (kEnergy)
+                energy.elastic = _mm512_mask_add_pd(energy.elastic, touch, energy.elastic,
+                                                    _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(half, fe), fe),
+                                                                  coefficient(kInvKn)));
+            if constexpr (kVisc) {
+                const __m512d m_eff = _mm512_div_pd(_mm512_mul_pd(A[6], B[6]), _mm512_add_pd(A[6], B[6]));
+                const __m512d z2 = _mm512_add_pd(coefficient(kDamping), coefficient(kDamping));
+                const __m512d c = _mm512_mul_pd(z2, _mm512_sqrt_pd(_mm512_mul_pd(m_eff, kn)));
+                const __m512d vn = _mm512_fmadd_pd(vx, nx, _mm512_mul_pd(vy, ny));
+                neg_fn = _mm512_fnmsub_pd(c, vn, fe);   // -(c vn + fe)
+                if constexpr (kEnergy) {
+                    // The dashpot's work over the step by the trapezoid rule; a contact
+                    // that ended in the last step still books its last force F(n-1),
+                    // with F(n) = 0, along the centre line (the one-pair kernel's terms).
+                    const __m512d f = _mm512_mul_pd(c, vn);
+                    const __m512d last = _mm512_maskz_loadu_pd(live, dashpot + k);
+                    const __m512d on = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(half, dt), vn),
+                                                     _mm512_add_pd(last, f));
+                    const __m512d along = _mm512_div_pd(_mm512_fmadd_pd(vx, dx, _mm512_mul_pd(vy, dy)), d);
+                    const __m512d off = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(half, dt), along), last);
+                    const __mmask8 ended =
+                        _mm512_mask_cmp_pd_mask(static_cast<__mmask8>(live & ~touch), last, zero, _CMP_NEQ_UQ);
+                    energy.viscous = _mm512_mask_add_pd(energy.viscous, touch, energy.viscous, on);
+                    energy.viscous = _mm512_mask_add_pd(energy.viscous, ended, energy.viscous, off);
+                    _mm512_mask_storeu_pd(dashpot + k, live, _mm512_maskz_mov_pd(touch, f));
+                }
+            }
+            __m512d fx, fy, s = zero;
+            if constexpr (kFric) {
+                // Coulomb shear spring: s = clamp(s_old - ks vt dt, +-mu fe); none where ks = 0.
+                const __m512d ks = coefficient(kKs);
+                const __m512d cap = _mm512_mul_pd(fe, coefficient(kMu));
+                __m512d vt = _mm512_fnmadd_pd(vx, ny, _mm512_mul_pd(vy, nx));
+                vt = _mm512_fmadd_pd(A[4], arm_i, vt);
+                vt = _mm512_fmadd_pd(B[4], arm_j, vt);
+                const __m512d old = _mm512_maskz_loadu_pd(live, shear + k);
+                const __m512d trial = _mm512_fnmadd_pd(_mm512_mul_pd(ks, vt), dt, old);
+                const __m512d clamped = _mm512_min_pd(cap, _mm512_max_pd(_mm512_xor_pd(cap, sign_bit), trial));
+                const __mmask8 spring = _mm512_mask_cmp_pd_mask(touch, ks, zero, _CMP_GT_OQ);
+                s = _mm512_maskz_mov_pd(spring, clamped);
+                if constexpr (kEnergy) {
+                    const __m512d inv_ks = coefficient(kInvKs);
+                    energy.slip = _mm512_mask_add_pd(energy.slip, spring, energy.slip,
+                                                     EnergyLanes::slip_work(trial, old, cap, inv_ks));
+                    energy.elastic = _mm512_mask_add_pd(
+                        energy.elastic, spring, energy.elastic,
+                        _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(half, s), s), inv_ks));
+                }
+                _mm512_mask_storeu_pd(shear + k, live, s);
+                fx = _mm512_fmsub_pd(neg_fn, nx, _mm512_mul_pd(s, ny));
+                fy = _mm512_fmadd_pd(neg_fn, ny, _mm512_mul_pd(s, nx));
+            } else {
+                fx = _mm512_mul_pd(neg_fn, nx);
+                fy = _mm512_mul_pd(neg_fn, ny);
+            }
+            // Without friction or rolling the one-pair kernel fuses the force into the
+            // loads (load += -fn n as one multiply-add): pass -fn and n instead.
+            constexpr bool kFusedLoads = !kFric && !kRoll;
+            if constexpr (kFusedLoads) {
+                _mm512_store_pd(out_s + q0, neg_fn);
+                _mm512_store_pd(out_ai + q0, nx);
+                _mm512_store_pd(out_aj + q0, ny);
+            }
+            if constexpr (kRoll) {
+                // Rolling resistance: M = clamp(M_old - kr w_rel dt, +-mu_r R_r fe), kr explicit
+                // or ks R_r^2, none where kr = 0.
+                const __m512d rr = _mm512_div_pd(_mm512_mul_pd(A[5], B[5]), reach);
+                const __m512d kr_set = coefficient(kKr);
+                const __m512d kr = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(kr_set, zero, _CMP_GT_OQ),
+                                                        _mm512_mul_pd(_mm512_mul_pd(coefficient(kKs), rr), rr),
+                                                        kr_set);
+                const __m512d cap = _mm512_mul_pd(_mm512_mul_pd(coefficient(kMuR), rr), fe);
+                const __m512d w_rel = _mm512_sub_pd(A[4], B[4]);
+                const __m512d old = _mm512_maskz_loadu_pd(live, rolling + k);
+                const __m512d trial = _mm512_fnmadd_pd(_mm512_mul_pd(kr, w_rel), dt, old);
+                const __m512d clamped = _mm512_min_pd(cap, _mm512_max_pd(_mm512_xor_pd(cap, sign_bit), trial));
+                const __mmask8 spring = _mm512_mask_cmp_pd_mask(touch, kr, zero, _CMP_GT_OQ);
+                const __m512d m = _mm512_maskz_mov_pd(spring, clamped);
+                if constexpr (kEnergy) {
+                    const __m512d inv_kr = _mm512_div_pd(one, kr);
+                    energy.roll = _mm512_mask_add_pd(energy.roll, spring, energy.roll,
+                                                     EnergyLanes::slip_work(trial, old, cap, inv_kr));
+                    energy.elastic = _mm512_mask_add_pd(
+                        energy.elastic, spring, energy.elastic,
+                        _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(half, m), m), inv_kr));
+                }
+                _mm512_mask_storeu_pd(rolling + k, live, m);
+                _mm512_store_pd(out_m + q0, m);
+            }
+            _mm512_mask_storeu_pd(normal + k, live, _mm512_maskz_mov_pd(touch, fe));
+            if constexpr (!kFusedLoads) {
+                _mm512_store_pd(out_fx + q0, fx);
+                _mm512_store_pd(out_fy + q0, fy);
+                _mm512_store_pd(out_s + q0, s);
+                _mm512_store_pd(out_ai + q0, arm_i);
+                _mm512_store_pd(out_aj + q0, arm_j);
+            }
+            for (unsigned q = 0; q < 8; ++q) out_touch[q0 + q] = (touch >> q) & 1u;
+        }
+        // The loads, in list order, as the one-pair kernel adds them. The pairs of
+        // a first body come one after another: its load stays in registers
+        // until the first body changes (the same additions in the same order;
+        // through memory, each waited on the last one's store). It is written
+        // back before the next pair's loads are added, so whatever that pair's
+        // second body is (even the held one), it finds its load in memory.
+        for (std::size_t q = 0; q < n; ++q) {
+            const std::size_t k = c0 + q;
+            const std::uint32_t i = pairs[k].i, j = pairs[k].j;
+            Load& lj = Defer ? a.deferred[k - a.begin] : load[j];
+            if constexpr (Defer) lj = Load{};
+            if (!out_touch[q]) continue;
+            if (i != held_row) {
+                if (held_row != kNone) load[held_row] = {hx, hy, ht};
+                held_row = i;
+                hx = load[i].fx, hy = load[i].fy, ht = load[i].t;
+            }
+            if constexpr (!kFric && !kRoll) {
+                const double neg_fn = out_s[q], nx = out_ai[q], ny = out_aj[q];
+                hx = std::fma(neg_fn, nx, hx);
+                hy = std::fma(neg_fn, ny, hy);
+                lj.fx = std::fma(-neg_fn, nx, lj.fx);
+                lj.fy = std::fma(-neg_fn, ny, lj.fy);
+                continue;
+            }
+            if constexpr (kFric) {
+                ht = std::fma(out_s[q], out_ai[q], ht);
+                lj.t = std::fma(out_s[q], out_aj[q], lj.t);
+            }
+            if constexpr (kRoll) {
+                ht += out_m[q];
+                lj.t -= out_m[q];
+            }
+            hx += out_fx[q];
+            hy += out_fy[q];
+            lj.fx -= out_fx[q];
+            lj.fy -= out_fy[q];
+        }
+    }
+    if (held_row != kNone) load[held_row] = {hx, hy, ht};
+    if constexpr (kEnergy) {
+        a.energy->elastic += _mm512_reduce_add_pd(energy.elastic);
+        a.energy->friction += _mm512_reduce_add_pd(energy.slip);
+        a.energy->viscous_damping += _mm512_reduce_add_pd(energy.viscous);
+        a.energy->rolling += _mm512_reduce_add_pd(energy.roll);
+    }
+}
+
+}  // namespace grainlab::avx512
+
+#pragma GCC diagnostic pop
+#endif

@@ -1,0 +1,183 @@
+// The linear model's disk-disk kernel eight pairs at a time
+// (core/contact_kernel_avx512.hpp) against its one-pair kernel on the same
+// candidates: every load, deferred load and history value must be the same
+// bits (the energy terms, summed in eight lanes, the same to round-off), for
+// every variant of the effects, one material and
+// several (gathered coefficients, a pair without a shear spring, explicit and
+// derived rolling stiffness), touching, apart, coincident and grazing pairs,
+// list lengths that leave a partial last block of eight, and a list out of
+// first-body order.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "core/contact_kernels.hpp"
+#include "core/contact_models.hpp"
+#include "core/effects.hpp"
+
+namespace grainlab {
+namespace {
+
+struct Bed {
+    std::vector<DiskKin> kin;
+    DiskPairs pairs;
+    std::vector<PairCoefficients> coeff;
+    unsigned materials = 1;
+};
+
+// Disks on a jittered lattice (neighbours overlap, apart or just touch),
+// some pairs coincident; every pair of neighbours within reach + a skin.
+// `reversed`: the list in decreasing first-body order (the kernels must not rely on the order).
+Bed make_bed(unsigned materials, unsigned seed, bool reversed = false) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Bed b;
+    b.materials = materials;
+    const int side = 13;
+    for (int y = 0; y < side; ++y)
+        for (int x = 0; x < side; ++x) {
+            DiskKin d{};
+            d.r = 1e-3 * (0.8 + 0.4 * u(rng));
+            d.x = 2e-3 * x + 2e-4 * (u(rng) - 0.5);
+            d.y = 2e-3 * y + 2e-4 * (u(rng) - 0.5);
+            d.vx = u(rng) - 0.5, d.vy = u(rng) - 0.5, d.w = 200.0 * (u(rng) - 0.5);
+            d.m = 1e-5 * (0.5 + u(rng));
+            d.mat = static_cast<std::uint32_t>(rng() % materials);
+            b.kin.push_back(d);
+        }
+    // Coincident centres (the fixed normal) and a pair exactly at reach.
+    b.kin[20].x = b.kin[21].x, b.kin[20].y = b.kin[21].y;
+    b.kin[40].x = b.kin[41].x - (b.kin[40].r + b.kin[41].r), b.kin[40].y = b.kin[41].y;
+    for (std::uint32_t i = 0; i < b.kin.size(); ++i)
+        for (std::uint32_t j = i + 1; j < b.kin.size(); ++j) {
+            const double dx = b.kin[j].x - b.kin[i].x, dy = b.kin[j].y - b.kin[i].y;
+            const double reach = b.kin[i].r + b.kin[j].r + 4e-4;
+            if (dx * dx + dy * dy < reach * reach) b.pairs.pairs.push_back({i, j});
+        }
+    // First bodies in decreasing order: a pair's second body is then often the
+    // first body of the pair before it (the case the wide kernel's held load must
+    // hand back to memory first).
+    if (reversed)
+        std::sort(b.pairs.pairs.begin(), b.pairs.pairs.end(),
+                  [](const DiskPair& x, const DiskPair& y) { return x.i != y.i ? x.i > y.i : x.j < y.j; });
+    const std::size_t n = b.pairs.size();
+    for (std::size_t k = 0; k < n; ++k) {
+        // Old shear forces and rolling torques about the size of their caps (mu fe with fe up
+        // to ~1e5 N here; mu_r R_r fe): some contacts stick, others slip.
+        b.pairs.shear.push_back(1e5 * (u(rng) - 0.5));
+        b.pairs.rolling.push_back(10.0 * (u(rng) - 0.5));
+        b.pairs.dashpot.push_back(k % 3 == 0 ? 0.0 : 10.0 * (u(rng) - 0.5));   // some ended contacts book it
+        b.pairs.normal.push_back(0.0);
+    }
+    // Coefficients per pair of materials: the linear model's slots
+    // (core/contact_laws.hpp: kn, 1/kn; ks, 1/ks, mu; mu_r, kr; z).
+    for (unsigned a = 0; a < materials; ++a)
+        for (unsigned c = 0; c < materials; ++c) {
+            PairCoefficients p;
+            p.normal[0] = 2.5e8 * (1.0 + a + c);
+            p.normal[1] = 1.0 / p.normal[0];
+            p.shear[0] = (a == 1 && c == 1) ? 0.0 : 1.2e8 * (1.0 + a * c);   // 1-1: no shear spring
+            p.shear[1] = p.shear[0] > 0 ? 1.0 / p.shear[0] : 0.0;
+            p.shear[2] = 0.3 + 0.1 * (a + c);
+            p.rolling[0] = 0.1 + 0.05 * a;
+            p.rolling[1] = (a + c) % 2 ? 250.0 : 0.0;   // explicit k_r, or k_s R_r^2
+            p.damping = 0.05 + 0.1 * c;
+            b.coeff.push_back(p);
+        }
+    return b;
+}
+
+struct Result {
+    std::vector<Load> load, deferred;
+    std::vector<double> shear, rolling, normal, dashpot;
+    EnergyStep energy;
+};
+
+Result run(DiskContactFn kernel, Bed b, std::size_t begin, std::size_t end, bool cross) {
+    Result r;
+    r.load.assign(b.kin.size(), Load{});
+    for (std::size_t k = 0; k < r.load.size(); ++k) r.load[k] = {1e-3 * double(k), -2e-3 * double(k), 1e-6};
+    r.deferred.assign(end - begin, Load{7.0, 7.0, 7.0});   // the cross kernel must overwrite every slot
+    DiskContactArgs a{};
+    a.kin = b.kin.data();
+    a.load = r.load.data();
+    a.coeff = b.coeff.data();
+    a.materials = b.materials;
+    a.dt = 2e-7;
+    a.energy = &r.energy;
+    a.pairs = &b.pairs;
+    a.begin = begin;
+    a.end = end;
+    a.deferred = cross ? r.deferred.data() : nullptr;
+    kernel(a);
+    r.shear = b.pairs.shear;
+    r.rolling = b.pairs.rolling;
+    r.normal = b.pairs.normal;
+    r.dashpot = b.pairs.dashpot;
+    return r;
+}
+
+template <typename T>
+bool same_bits(const std::vector<T>& x, const std::vector<T>& y) {
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(T)) == 0;
+}
+
+TEST(ContactAvx512, EightPairsAtATimeGiveTheOnePairKernelsBits) {
+#if !defined(__AVX512F__)
+    GTEST_SKIP() << "built without AVX-512: the linear model runs its one-pair kernel";
+#endif
+    const ContactModel& linear = linear_model();
+    int compared = 0, energies = 0;
+    for (unsigned materials : {1u, 3u})
+        for (unsigned seed : {1u, 2u, 3u}) {
+            const Bed bed = make_bed(materials, seed, seed == 3);
+            const std::size_t n = bed.pairs.size();
+            ASSERT_GT(n, 250u);
+            int touching = 0;
+            for (const auto& [lo, hi] : {std::pair<std::size_t, std::size_t>{0, n}, {3, n - 5}, {11, 16}}) {
+                for (unsigned effects = 0; effects < (1u << kContactEffectBits); ++effects) {
+                    for (bool cross : {false, true}) {
+                        const Result wide = run(linear.disk_kernel(effects, cross), bed, lo, hi, cross);
+                        const Result one = run(linear_one_pair_disk_kernel(effects, cross), bed, lo, hi, cross);
+                        const std::string what = "effects " + std::to_string(effects) + (cross ? " cross" : "") +
+                                                 ", " + std::to_string(materials) + " materials, pairs [" +
+                                                 std::to_string(lo) + ", " + std::to_string(hi) + ")";
+                        EXPECT_TRUE(same_bits(wide.load, one.load)) << "loads, " << what;
+                        EXPECT_TRUE(same_bits(wide.deferred, one.deferred)) << "deferred loads, " << what;
+                        EXPECT_TRUE(same_bits(wide.shear, one.shear)) << "shear history, " << what;
+                        EXPECT_TRUE(same_bits(wide.rolling, one.rolling)) << "rolling history, " << what;
+                        EXPECT_TRUE(same_bits(wide.normal, one.normal)) << "normal forces, " << what;
+                        if (has(effects, kTrackEnergy)) {
+                            EXPECT_TRUE(same_bits(wide.dashpot, one.dashpot)) << "dashpot history, " << what;
+                            // Sums of a few hundred terms in another order: 1e-13 of the largest term's scale.
+                            auto near = [&](double x, double y, const char* name) {
+                                EXPECT_NEAR(x, y, 1e-12 * std::max(std::fabs(y), 1e-30)) << name << ", " << what;
+                            };
+                            near(wide.energy.elastic, one.energy.elastic, "elastic energy");
+                            near(wide.energy.friction, one.energy.friction, "slip work");
+                            near(wide.energy.viscous_damping, one.energy.viscous_damping, "dashpot work");
+                            near(wide.energy.rolling, one.energy.rolling, "rolling work");
+                            energies += one.energy.friction != 0.0 && one.energy.elastic != 0.0 &&
+                                        (!has(effects, kViscous) || one.energy.viscous_damping != 0.0) &&
+                                        (!has(effects, kRolling) || one.energy.rolling != 0.0);
+                        }
+                        ++compared;
+                        if (effects == 0 && !cross && lo == 0)
+                            for (double f : one.normal) touching += f > 0.0;
+                    }
+                }
+            }
+            // The bed must hold both kinds of candidate, or the comparison proves little.
+            EXPECT_GT(touching, int(n / 10)) << "touching pairs of " << n;
+            EXPECT_LT(touching, int(n - n / 10)) << "touching pairs of " << n;
+        }
+    EXPECT_EQ(compared, 2 * 3 * 3 * 16 * 2);
+    EXPECT_GT(energies, 0);   // slip and stored energy were booked at all
+}
+
+}  // namespace
+}  // namespace grainlab
