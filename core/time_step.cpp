@@ -65,7 +65,9 @@ double spectral_norm(const Block& b) {
 // bound: rigorous for any positive w, tighter as w nears N's Perron vector.
 class BlockNetwork {
 public:
-    explicit BlockNetwork(std::size_t bodies) : diag_(bodies, Block{}) {}
+    // `contacts`: the couplings to make room for (growing the vector copied
+    // it over and over: a third of the bound's time at a rebuild).
+    BlockNetwork(std::size_t bodies, std::size_t contacts) : diag_(bodies, Block{}) { couplings_.reserve(contacts); }
 
     // One direction's rows, u on body a and v on body b (b < 0: a wall, which
     // has no rows), with stiffness (or dashpot) k.
@@ -181,7 +183,7 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
                         const MaterialTable& materials, const DiskPairs& disk_pairs, const WallPairs& wall_pairs,
                         double local_damping, double overlap_margin) {
     const std::size_t n = disks.size(), bodies = n + clumps.size();
-    BlockNetwork stiffness(bodies);
+    BlockNetwork stiffness(bodies, disk_pairs.size());
     // The dashpot matrix, built like the normal stiffness with c = 2 z
     // sqrt(m_eff kn) (see below); only when some pair has dashpots.
     std::optional<BlockNetwork> damping;
@@ -205,7 +207,7 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
             stiffness.add(k.kr, a.index, Vec3{0.0, 0.0, a.r}, bi, Vec3{0.0, 0.0, b ? -b->r : 0.0});
         stiffness.end_contact();
         if (laws & kViscous) {
-            if (!damping) damping.emplace(bodies);
+            if (!damping) damping.emplace(bodies, disk_pairs.size());
             damping->add(k.dashpot, a.index, un, bi, vn);
             damping->end_contact();
         }
