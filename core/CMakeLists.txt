@@ -12,6 +12,7 @@ add_library(grainlab_core STATIC
   contact_models.cpp
   model_hertz_mindlin.cpp
   model_linear.cpp
+  model_linear_avx512.cpp
   disks.cpp
   field_measure.cpp
   fill.cpp

@@ -7,9 +7,11 @@
 namespace grainlab {
 
 const ContactModel& linear_model();
-// The linear model's one-pair disk-disk kernel, whatever the CPU (where the model
-// itself runs eight pairs at a time: the reference of tests/core/test_contact_avx512.cpp).
+// The linear model's disk-disk kernels: one pair at a time (on any CPU; the
+// reference of tests/core/test_contact_avx512.cpp), and eight at a time (with
+// AVX-512, core/model_linear_avx512.cpp: the model's own there).
 DiskContactFn linear_one_pair_disk_kernel(unsigned effects, bool cross);
+DiskContactFn linear_wide_disk_kernel(unsigned effects, bool cross);
 const ContactModel& hertz_mindlin_model();
 
 }  // namespace grainlab

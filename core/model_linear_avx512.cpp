@@ -1,0 +1,28 @@
+// The linear model's disk-disk kernels eight pairs at a time (core/contact_kernel_avx512.hpp),
+// in a file of their own: in core/model_linear.cpp they changed the compiler's inlining of the
+// one-pair wall kernels there, and with it the bits of their results.
+#include "core/contact_kernel_avx512.hpp"
+#include "core/contact_kernel_impl.hpp"
+#include "core/contact_models.hpp"
+
+#if defined(__AVX512F__)
+namespace grainlab {
+
+namespace {
+
+template <unsigned E>
+struct WideDiskContact {
+    static void run(const DiskContactArgs& a) {
+        avx512::linear_disk_contacts<E & kernels::kContactMask, (E & kernels::kDeferSecond) != 0>(a);
+    }
+};
+constexpr auto kWideDisk = kernel_table<WideDiskContact, kContactEffectBits + 1>();
+
+}  // namespace
+
+DiskContactFn linear_wide_disk_kernel(unsigned effects, bool cross) {
+    return kWideDisk[(effects & kernels::kContactMask) | (cross ? kernels::kDeferSecond : 0u)];
+}
+
+}  // namespace grainlab
+#endif
