@@ -60,6 +60,27 @@ struct EnergyLanes {
     }
 };
 
+// The capped spring of the shear force and the rolling torque (the one-pair
+// kernel's shear_update): clamp(old - k rate dt, +-cap) where the pair touches
+// and k > 0, else 0. With Energy, its slip work and stored energy are added
+// where it acts; inv_k (1/k) is read only then.
+template <bool Energy>
+inline __m512d capped_spring(__m512d old, __m512d k, __m512d rate, __m512d dt, __m512d cap, __mmask8 touch,
+                             __m512d inv_k, __m512d& dissipated, __m512d& elastic) {
+    const __m512d trial = _mm512_fnmadd_pd(_mm512_mul_pd(k, rate), dt, old);
+    const __m512d clamped = _mm512_min_pd(cap, _mm512_max_pd(_mm512_xor_pd(cap, _mm512_set1_pd(-0.0)), trial));
+    const __mmask8 spring = _mm512_mask_cmp_pd_mask(touch, k, _mm512_setzero_pd(), _CMP_GT_OQ);
+    const __m512d out = _mm512_maskz_mov_pd(spring, clamped);
+    if constexpr (Energy) {
+        dissipated = _mm512_mask_add_pd(dissipated, spring, dissipated, EnergyLanes::slip_work(trial, old, cap, inv_k));
+        elastic = _mm512_mask_add_pd(elastic, spring, elastic,
+                                     _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(0.5), out), out), inv_k));
+    } else {
+        (void)inv_k, (void)dissipated, (void)elastic;
+    }
+    return out;
+}
+
 // Pairs [begin, end) of a.pairs. Effects: the bits of E (kFriction, kViscous,
 // kRolling, kTrackEnergy); Defer: the cross-pair variant, the second body's
 // load into a.deferred[k - a.begin].
@@ -187,18 +208,8 @@ void linear_disk_contacts(const DiskContactArgs& a) {
                 vt = _mm512_fmadd_pd(A[4], arm_i, vt);
                 vt = _mm512_fmadd_pd(B[4], arm_j, vt);
                 const __m512d old = _mm512_maskz_loadu_pd(live, shear + k);
-                const __m512d trial = _mm512_fnmadd_pd(_mm512_mul_pd(ks, vt), dt, old);
-                const __m512d clamped = _mm512_min_pd(cap, _mm512_max_pd(_mm512_xor_pd(cap, sign_bit), trial));
-                const __mmask8 spring = _mm512_mask_cmp_pd_mask(touch, ks, zero, _CMP_GT_OQ);
-                s = _mm512_maskz_mov_pd(spring, clamped);
-                if constexpr (kEnergy) {
-                    const __m512d inv_ks = coefficient(kInvKs);
-                    energy.slip = _mm512_mask_add_pd(energy.slip, spring, energy.slip,
-                                                     EnergyLanes::slip_work(trial, old, cap, inv_ks));
-                    energy.elastic = _mm512_mask_add_pd(
-                        energy.elastic, spring, energy.elastic,
-                        _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(half, s), s), inv_ks));
-                }
+                s = capped_spring<kEnergy>(old, ks, vt, dt, cap, touch, kEnergy ? coefficient(kInvKs) : zero,
+                                           energy.slip, energy.elastic);
                 _mm512_mask_storeu_pd(shear + k, live, s);
                 fx = _mm512_fmsub_pd(neg_fn, nx, _mm512_mul_pd(s, ny));
                 fy = _mm512_fmadd_pd(neg_fn, ny, _mm512_mul_pd(s, nx));
@@ -225,18 +236,9 @@ void linear_disk_contacts(const DiskContactArgs& a) {
                 const __m512d cap = _mm512_mul_pd(_mm512_mul_pd(coefficient(kMuR), rr), fe);
                 const __m512d w_rel = _mm512_sub_pd(A[4], B[4]);
                 const __m512d old = _mm512_maskz_loadu_pd(live, rolling + k);
-                const __m512d trial = _mm512_fnmadd_pd(_mm512_mul_pd(kr, w_rel), dt, old);
-                const __m512d clamped = _mm512_min_pd(cap, _mm512_max_pd(_mm512_xor_pd(cap, sign_bit), trial));
-                const __mmask8 spring = _mm512_mask_cmp_pd_mask(touch, kr, zero, _CMP_GT_OQ);
-                const __m512d m = _mm512_maskz_mov_pd(spring, clamped);
-                if constexpr (kEnergy) {
-                    const __m512d inv_kr = _mm512_div_pd(one, kr);
-                    energy.roll = _mm512_mask_add_pd(energy.roll, spring, energy.roll,
-                                                     EnergyLanes::slip_work(trial, old, cap, inv_kr));
-                    energy.elastic = _mm512_mask_add_pd(
-                        energy.elastic, spring, energy.elastic,
-                        _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(half, m), m), inv_kr));
-                }
+                const __m512d m = capped_spring<kEnergy>(old, kr, w_rel, dt, cap, touch,
+                                                         kEnergy ? _mm512_div_pd(one, kr) : zero, energy.roll,
+                                                         energy.elastic);
                 _mm512_mask_storeu_pd(rolling + k, live, m);
                 _mm512_store_pd(out_m + q0, m);
             }
