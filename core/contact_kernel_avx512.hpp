@@ -96,7 +96,8 @@ void linear_disk_contacts(const DiskContactArgs& a) {
     double* shear = a.pairs->shear.data();
     double* rolling = a.pairs->rolling.data();
     double* normal = a.pairs->normal.data();
-    const double* coeff = &a.coeff[0].normal[0];
+    if (a.begin >= a.end) return;
+    const double* coeff = reinterpret_cast<const double*>(a.coeff);   // PairCoefficients: 8 doubles
     const bool one_material = a.materials == 1;
     // Fetching the second bodies ahead pays where the rows outgrow the cache
     // (100k disks: 39 -> 33 ns per particle-step; 1M: 54 -> 43) and costs

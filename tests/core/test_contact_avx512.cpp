@@ -1,7 +1,8 @@
 // The linear model's disk-disk kernel eight pairs at a time
 // (core/contact_kernel_avx512.hpp) against its one-pair kernel on the same
 // candidates: every load, deferred load and history value must be the same
-// bits (the energy terms, summed in eight lanes, the same to round-off), for
+// bits in the Release build (the energy terms, summed in eight lanes, the same
+// to round-off; see kSameBits for the sanitizer build), for
 // every variant of the effects, one material and
 // several (gathered coefficients, a pair without a shear spring, explicit and
 // derived rolling stiffness), touching, apart, coincident and grazing pairs,
@@ -11,7 +12,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <string>
 #include <random>
 #include <vector>
 
@@ -121,9 +124,38 @@ Result run(DiskContactFn kernel, Bed b, std::size_t begin, std::size_t end, bool
     return r;
 }
 
+// The wide kernel does the operations GCC makes of the one-pair kernel's
+// source at -O3 (the Release build), where the two give the same bits. The
+// sanitizer build (-O2, instrumented) fuses the one-pair kernel's
+// multiply-adds differently (a shear force's fx one ulp apart), so there they
+// agree to round-off only: the wide kernel's own bits are the same in both.
+#if defined(__SANITIZE_ADDRESS__) || !defined(__OPTIMIZE__)
+constexpr bool kSameBits = false;
+#else
+constexpr bool kSameBits = true;
+#endif
+
+// "" when x and y agree (the same bits, or with kSameBits off within 1e-12 of
+// the largest magnitude among them), else the first difference.
 template <typename T>
-bool same_bits(const std::vector<T>& x, const std::vector<T>& y) {
-    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(T)) == 0;
+std::string difference(const std::vector<T>& x, const std::vector<T>& y) {
+    if (x.size() != y.size()) return "sizes " + std::to_string(x.size()) + " and " + std::to_string(y.size());
+    constexpr std::size_t per = sizeof(T) / sizeof(double);
+    const auto* a = reinterpret_cast<const double*>(x.data());
+    const auto* b = reinterpret_cast<const double*>(y.data());
+    double scale = 0.0;
+    for (std::size_t k = 0; k < x.size() * per; ++k) scale = std::max(scale, std::fabs(b[k]));
+    for (std::size_t k = 0; k < x.size() * per; ++k) {
+        const bool same = kSameBits ? std::memcmp(a + k, b + k, sizeof(double)) == 0
+                                    : std::fabs(a[k] - b[k]) <= 1e-12 * scale;
+        if (!same) {
+            char text[160];
+            std::snprintf(text, sizeof text, "element %zu (double %zu of %zu): %.17g against %.17g", k / per, k % per,
+                          per, a[k], b[k]);
+            return text;
+        }
+    }
+    return "";
 }
 
 TEST(ContactAvx512, EightPairsAtATimeGiveTheOnePairKernelsBits) {
@@ -146,13 +178,13 @@ TEST(ContactAvx512, EightPairsAtATimeGiveTheOnePairKernelsBits) {
                         const std::string what = "effects " + std::to_string(effects) + (cross ? " cross" : "") +
                                                  ", " + std::to_string(materials) + " materials, pairs [" +
                                                  std::to_string(lo) + ", " + std::to_string(hi) + ")";
-                        EXPECT_TRUE(same_bits(wide.load, one.load)) << "loads, " << what;
-                        EXPECT_TRUE(same_bits(wide.deferred, one.deferred)) << "deferred loads, " << what;
-                        EXPECT_TRUE(same_bits(wide.shear, one.shear)) << "shear history, " << what;
-                        EXPECT_TRUE(same_bits(wide.rolling, one.rolling)) << "rolling history, " << what;
-                        EXPECT_TRUE(same_bits(wide.normal, one.normal)) << "normal forces, " << what;
+                        EXPECT_EQ(difference(wide.load, one.load), "") << "loads, " << what;
+                        EXPECT_EQ(difference(wide.deferred, one.deferred), "") << "deferred loads, " << what;
+                        EXPECT_EQ(difference(wide.shear, one.shear), "") << "shear history, " << what;
+                        EXPECT_EQ(difference(wide.rolling, one.rolling), "") << "rolling history, " << what;
+                        EXPECT_EQ(difference(wide.normal, one.normal), "") << "normal forces, " << what;
                         if (has(effects, kTrackEnergy)) {
-                            EXPECT_TRUE(same_bits(wide.dashpot, one.dashpot)) << "dashpot history, " << what;
+                            EXPECT_EQ(difference(wide.dashpot, one.dashpot), "") << "dashpot history, " << what;
                             // Sums of a few hundred terms in another order: 1e-13 of the largest term's scale.
                             auto near = [&](double x, double y, const char* name) {
                                 EXPECT_NEAR(x, y, 1e-12 * std::max(std::fabs(y), 1e-30)) << name << ", " << what;
