@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 #include "core/contact_kernels.hpp"
 #include "core/contact_model.hpp"
@@ -125,8 +126,12 @@ void linear_disk_contacts(const DiskContactArgs& a) {
             const std::size_t k = c0 + q0;
             const unsigned lanes = static_cast<unsigned>(std::min<std::size_t>(8, n - q0));
             const __mmask8 live = static_cast<__mmask8>((1u << lanes) - 1);
-            // Dead lanes of the last block read row 0 (it exists: there is a pair).
-            _mm512_store_si512(ij, _mm512_maskz_loadu_epi64(live, pairs + k));
+            // Dead lanes of the last block repeat its first pair: they read only rows
+            // this part's pairs read (another part's rows may be advancing meanwhile).
+            std::uint64_t first;
+            std::memcpy(&first, pairs + k, sizeof first);
+            _mm512_store_si512(ij, _mm512_mask_loadu_epi64(_mm512_set1_epi64(static_cast<long long>(first)), live,
+                                                           pairs + k));
             for (unsigned q = 0; fetch_ahead && q < 8; ++q) {
                 // The second bodies of the pairs ahead, into the cache (the first
                 // bodies come in row order; the hardware prefetcher follows them).

@@ -129,7 +129,7 @@ Result run(DiskContactFn kernel, Bed b, std::size_t begin, std::size_t end, bool
 // sanitizer build (-O2, instrumented) fuses the one-pair kernel's
 // multiply-adds differently (a shear force's fx one ulp apart), so there they
 // agree to round-off only: the wide kernel's own bits are the same in both.
-#if defined(__SANITIZE_ADDRESS__) || !defined(__OPTIMIZE__)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || !defined(__OPTIMIZE__)
 constexpr bool kSameBits = false;
 #else
 constexpr bool kSameBits = true;
