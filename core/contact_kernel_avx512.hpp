@@ -28,10 +28,6 @@
 #include "core/contact_normal.hpp"
 #include "core/effects.hpp"
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-
 namespace grainlab::avx512 {
 
 static_assert(sizeof(PairCoefficients) == 8 * sizeof(double), "the kernel gathers a pair's coefficients as 8 doubles");
@@ -308,5 +304,4 @@ void linear_disk_contacts(const DiskContactArgs& a) {
 
 }  // namespace grainlab::avx512
 
-#pragma GCC diagnostic pop
 #endif
