@@ -213,16 +213,18 @@ void Scene::bound_groups() {
     auto for_each_slot = [&](auto visit) {
         for (unsigned a = 0; a < kParts; ++a)
             for (std::size_t k = disk_groups_[2 * a]; k < disk_groups_[2 * a + 1]; ++k)
-                visit(disk_pairs_.pairs[k].j, static_cast<std::uint32_t>(cross_begin_[a] + k - disk_groups_[2 * a]));
+                visit(a, disk_pairs_.pairs[k].j, static_cast<std::uint32_t>(cross_begin_[a] + k - disk_groups_[2 * a]));
     };
     for (unsigned b = 0; b < kParts; ++b) touching_[b] = 1u << b;
-    for (unsigned a = 0; a < kParts; ++a)
-        for (std::size_t k = disk_groups_[2 * a]; k < disk_groups_[2 * a + 1]; ++k)
-            touching_[pair_order_.part(disk_pairs_.pairs[k].j)] |= 1u << a;
-    for_each_slot([&](std::uint32_t j, std::uint32_t) { ++start[pair_order_.part(j) + 1]; });
+    for_each_slot([&](unsigned a, std::uint32_t j, std::uint32_t) {
+        ++start[pair_order_.part(j) + 1];
+        touching_[pair_order_.part(j)] |= 1u << a;
+    });
     for (unsigned b = 0; b < kParts; ++b) start[b + 1] += start[b];
     deferred_into_ = start;
-    for_each_slot([&](std::uint32_t j, std::uint32_t slot) { deferred_to_[start[pair_order_.part(j)]++] = {j, slot}; });
+    for_each_slot([&](unsigned, std::uint32_t j, std::uint32_t slot) {
+        deferred_to_[start[pair_order_.part(j)]++] = {j, slot};
+    });
     for (auto& loads : wall_loads_) loads.resize(walls_.size());
     grouped_ = true;
 }
@@ -241,9 +243,9 @@ std::size_t range_bound(std::size_t n, unsigned p) { return (n * p) / kParts; }
 // task b: the loads deferred into part b, once every part with a pair that
 // touches part b's bodies is done (touching_[b]: b and parts a < b, since a
 // pair belongs to its first body's part); then part b's free disks advance at
-// once, no pair left to read them, and the
-// thread that summed their loads (the team keeps part b on one thread, round
-// after round) still holds them in its cache. Every body's load is thus
+// once, no pair left to read them, and the thread that summed their loads (the
+// team keeps part b on one thread, round after round) still holds them in its
+// cache. Every body's load is thus
 // summed in one order: its own part's pairs in list order, then its deferred
 // loads in slot order. Then the wall loads, part by part. Returns the largest
 // squared displacement of a free disk.
