@@ -41,6 +41,55 @@ SHEAR_ROWS = [("stress_ratio_max", "peak tau/sigma_v", 1), ("noncoaxiality_5", "
                 ("cpu", "CPU time [s]", 1)]
 
 
+# Whether the conditions a run's results assume held (the attributes each example records):
+# (held flag, largest deviation, its tolerance, consolidation converged, achieved inertial number).
+CONDITIONS = {"biaxial": ("shear_confining_held", "shear_sigma2_max_deviation", "shear_stress_tolerance",
+                          "consolidation_converged", "shear_inertial_number_median"),
+              "simple_shear": ("sigma_v_held", "sigma_v_max_deviation", "sigma_v_tolerance",
+                               "consolidation_converged", "inertial_number_median")}
+
+
+def conditions(rows, example, deltas, h5):
+    """Per family and delta: how many runs held the confining stress within its tolerance through the
+    shear and converged in consolidation, the largest deviation, the achieved inertial number; then the
+    runs that did not hold, by name (their entries in the table are not to be trusted)."""
+    held_key, dev_key, tol_key, conv_key, rate_key = CONDITIONS[example]
+    if not any(r["done"] and r["example"] == example for r in rows):
+        return []
+    lines = ["Conditions the results assume (per entry: runs that held the confining stress within its "
+             "tolerance through the shear / runs; largest deviation; consolidation converged / runs; "
+             "median achieved inertial number):", "",
+             "| | " + " | ".join(f"δ {d:.2f}" for d in deltas) + " |", "|---" * (len(deltas) + 1) + "|"]
+    failed = []
+    g = h5.require_group(f"{example}/conditions")
+    for family in ("clumps", "disks"):
+        fam = [r for r in rows if r["done"] and r["example"] == example and r["family"] == family]
+        if not fam:
+            continue
+        cells, held_n = [], []
+        for d in deltas:
+            runs = [r for r in fam if abs(r["delta"] - d) < 1e-9]
+            if not runs:
+                cells.append("—")
+                held_n.append(0)
+                continue
+            held = sum(value(r, held_key) == 1 for r in runs)
+            conv = sum(value(r, conv_key) == 1 for r in runs)
+            dev = max(value(r, dev_key) for r in runs)
+            tol = value(runs[0], tol_key)
+            rate = float(np.median([value(r, rate_key) for r in runs]))
+            cells.append(f"{held}/{len(runs)}; {dev * 100:.2f}% (tol. {tol * 100:.3g}%); {conv}/{len(runs)}; "
+                         f"I {rate:.2g}")
+            held_n.append(held)
+            failed += [r["name"] for r in runs if value(r, held_key) != 1 or value(r, conv_key) != 1]
+        lines.append(f"| {FAMILY[family].split(' ')[0]} | " + " | ".join(cells) + " |")
+        g[f"{family}_held"] = np.array(held_n)
+    g.attrs["not_held"] = len(failed)
+    lines += [""] + ([f"**Not held ({len(failed)} runs; their entries are not to be trusted):** "
+                      + ", ".join(failed), ""] if failed else ["Every run held them.", ""])
+    return lines
+
+
 def value(row, key):
     if key in ("wall", "cpu"):
         return row[key]
@@ -158,6 +207,7 @@ def main(argv):
             if not ex:
                 continue
             md += [f"## {title}", ""] + table(rows, example, spec, deltas, h5) + [""]
+            md += conditions(rows, example, deltas, h5)
             first = next((r for r in ex if r["done"]), None)
             if first:
                 defs = {k[len("definition_"):]: v for k, v in first["attrs"].items() if k.startswith("definition_")}

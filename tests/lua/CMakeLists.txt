@@ -24,6 +24,8 @@ endforeach()
 # inner strain rate, restart mid-shear bit-identical (a few seconds).
 add_test(NAME lua_simple_shear_small COMMAND grainlab ${lua_dir}/simple_shear_small.lua
          dir=${CMAKE_CURRENT_BINARY_DIR}/simple-shear-small WORKING_DIRECTORY ${lua_dir})
+# The simple shear servo's speed cap at a slow rate: sigma_v held (~5 s).
+add_test(NAME lua_simple_shear_slow COMMAND grainlab ${lua_dir}/simple_shear_slow.lua WORKING_DIRECTORY ${lua_dir})
 # Runs the protocol twice in separate processes (bit-for-bit repeatability).
 add_test(NAME lua_biaxial_small COMMAND grainlab ${lua_dir}/biaxial_small.lua exe=${exe}
          out=${CMAKE_CURRENT_BINARY_DIR}/biaxial-small WORKING_DIRECTORY ${lua_dir})

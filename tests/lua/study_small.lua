@@ -77,6 +77,8 @@ end
 local md = assert(io.open(p.out .. "/results.md")):read("a")
 want(md:match("q_max %[MPa%]") and md:match("RL") and md:match("CP") and not md:lower():match("nan")
      and not md:match("PARTIAL"), "results.md: the table with both families, no NaN, not partial")
+want(md:match("Conditions the results assume") and md:match("| CP | 2/2; ") and md:match("| RL | 2/2; ")
+     and md:match("Every run held them"), "results.md: every run's confining stress held and consolidation converged")
 for _, f in ipairs{"biaxial_clumps.png", "biaxial_disks.png"} do
     local png = assert(io.open(p.out .. "/figures/" .. f, "rb"))
     local head = png:read(8)
