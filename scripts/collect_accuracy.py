@@ -96,6 +96,46 @@ def change(s, ref, m):
     return d / abs(r) if r else math.nan
 
 
+def change_error(s, ref, m):
+    """The standard error of change(): the sample standard deviation over the paired seeds of each
+    seed's (value - reference) / |reference's mean|, over sqrt(seeds); nan with fewer than 2 seeds.
+    For a knob that changes the sample (the time step, the skin, k_r, the size grow another packing),
+    this is the seed-to-seed scatter the change cannot be told from."""
+    seeds = sorted(set(s["by_seed"][m]) & set(ref["by_seed"][m]))
+    if len(seeds) < 2:
+        return math.nan
+    r = abs(np.mean([ref["by_seed"][m][k] for k in seeds]))
+    scale = 45.0 if m == "theta_sigma_25" else r
+    d = [(s["by_seed"][m][k] - ref["by_seed"][m][k]) / scale for k in seeds]
+    return float(np.std(d, ddof=1) / math.sqrt(len(seeds)))
+
+
+def knob_recommendations(choices):
+    """Markdown: per test, family and knob, the cheapest value run whose judged changes are all within
+    1%, 3%, 10% of the knob's most accurate setting (the reference itself qualifies)."""
+    md = ["## The other knobs: the cheapest setting within each target", "",
+          "Per knob (the others at the study's settings, I = the knobs' base rate): the value run with the least "
+          "CPU time whose judged results all changed by no more than the target against the knob's reference, "
+          "with that CPU time, its largest judged |change| and the standard error of that change over the paired "
+          "seeds. Where the standard error is as large as the target, the choice is not resolved by the seeds run.",
+          "", "| test | family | knob | 1% | 3% | 10% |", "|---|---|---|---|---|---|"]
+    for (example, family, knob), values in choices.items():
+        cells = []
+        for tol in (0.01, 0.03, 0.10):
+            ok = [c for c in values if c[2] <= tol]
+            if not ok:
+                cells.append("none run")
+                continue
+            v, cpu, worst, se = min(ok, key=lambda c: c[1])
+            if worst == 0 and se == 0:
+                cells.append(f"{v} (the reference, {cpu:.3g} s)")
+                continue
+            unresolved = " (not resolved)" if se == se and se >= tol else ""
+            cells.append(f"{v} ({cpu:.3g} s, {worst * 100:.1f}% ± {se * 100:.1f}%){unresolved}")
+        md.append(f"| {example} | {FAMILY[family]} | {knob} | " + " | ".join(cells) + " |")
+    return md + [""]
+
+
 def main(argv):
     if len(argv) != 2:
         print(__doc__)
@@ -111,6 +151,7 @@ def main(argv):
           "script (generation, consolidation, shear), single thread (= its wall time on an idle machine; the "
           "machine was shared, which inflates wall times), seed mean.", ""]
     recommend = {}
+    choices = {}   # (example, family, knob) -> [(value, cpu, largest judged |change|, its standard error)]
     with h5py.File(os.path.join(out, "accuracy.h5"), "w") as h5:
         for example in ("biaxial", "simple_shear"):
             ex_rows = [r for r in rows if r["example"] == example]
@@ -149,6 +190,11 @@ def main(argv):
                         for m in METRICS[example]:
                             gv[m] = np.array(sv[m])
                             gv[m].attrs["change"] = change(sv, ref, m)
+                    if knob != "rate":
+                        for v, sv in s.items():
+                            judged = [(abs(change(sv, ref, m)), change_error(sv, ref, m)) for m in JUDGED[example]]
+                            worst, se = max(judged, key=lambda c: c[0]) if v != ref_v else (0.0, 0.0)
+                            choices.setdefault((example, family, knob), []).append((v, sv["wall"][0], worst, se))
                     if knob == "rate":
                         md += ["", "Extrapolated to I -> 0 (linear in I through the two smallest rates, paired by "
                                "seed), and each rate's change from it:", ""]
@@ -211,6 +257,8 @@ def main(argv):
                 cells.append(f"I = {b[0]:g} ({b[1]:.0f} s, {b[2] * 100:.1f}%)" if b else "none run")
             md.append(f"| {example} | {FAMILY[family]} | " + " | ".join(cells) + " |")
         md.append("")
+    if choices:
+        md += knob_recommendations(choices)
     with open(os.path.join(out, "accuracy.md"), "w") as f:
         f.write("\n".join(md) + "\n")
     print(f"collect_accuracy: {done}/{len(rows)} runs done: {os.path.join(out, 'accuracy.md')}, accuracy.h5, figures/")

@@ -111,6 +111,11 @@ add_test(NAME lua_checkpoint_faults COMMAND grainlab ${lua_dir}/checkpoint_fault
 add_test(NAME lua_study_small COMMAND grainlab ${lua_dir}/study_small.lua exe=${exe}
          examples=${PROJECT_SOURCE_DIR}/examples out=${CMAKE_CURRENT_BINARY_DIR}/study-small
          WORKING_DIRECTORY ${lua_dir})
+# The accuracy study and its collector end to end, reduced (rate and skin
+# knobs, 2 seeds, 300 grains): the changes and the I -> 0 extrapolation.
+add_test(NAME lua_accuracy_small COMMAND grainlab ${lua_dir}/accuracy_small.lua exe=${exe}
+         examples=${PROJECT_SOURCE_DIR}/examples out=${CMAKE_CURRENT_BINARY_DIR}/accuracy-small
+         WORKING_DIRECTORY ${lua_dir})
 # Handles and tokens that cannot alias; a fill that fails adds nothing.
 add_test(NAME lua_handles COMMAND grainlab ${lua_dir}/handles.lua WORKING_DIRECTORY ${lua_dir})
 # Every binding called once; in debug and sanitizer builds each checks its stack balance.
