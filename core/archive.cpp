@@ -193,6 +193,7 @@ struct SceneArchiver {
             optional(p + "span", v.def.span);
             value(p + "tolerance", v.def.tolerance);
             value(p + "hold", v.def.hold);
+            value(p + "mean", v.def.mean);
             array(p + "wall_index", v.wall_index);
             optional(p + "span_index", v.span_index);
             value(p + "stress", v.stress);

@@ -157,6 +157,7 @@ void Scene::change_servo(std::uint32_t index, const ServoChange& change) {
     if (change.max_speed) d.max_speed = *change.max_speed;
     if (change.tolerance) d.tolerance = *change.tolerance;
     if (change.hold) d.hold = *change.hold;
+    if (change.mean) d.mean = *change.mean;
     validate(d, "servo:set");
     s.def = d;
     if (change.enabled) s.enabled = *change.enabled;

@@ -32,8 +32,45 @@ double loaded_length(const Servo& s, const std::vector<Wall>& walls, std::size_t
     return std::fabs(dot(0.5 * (p.a + p.b) - 0.5 * (q.a + q.b), t));
 }
 
+namespace {
+
+// Moves wall w along its inward normal at `speed` (capped), keeping its tangential velocity.
+void set_normal_speed(const Servo& s, Wall& wall, double speed) {
+    speed = std::clamp(speed, -s.def.max_speed, s.def.max_speed);
+    const Vec2 n_in = wall.inward_normal();
+    const Vec2 tangential = wall.velocity - dot(wall.velocity, n_in) * n_in;
+    wall.velocity = tangential + speed * n_in;
+}
+
+// The mean-stress law: one speed for every wall (see servo.hpp).
+void apply_mean_servo(Servo& s, std::vector<Wall>& walls, double dt) {
+    double sum = 0.0, stiffness = 0.0;   // sum of the walls' stresses; of K_w / A_w
+    s.wall_stress.resize(s.wall_index.size());
+    for (std::size_t k = 0; k < s.wall_index.size(); ++k) {
+        const Wall& wall = walls[s.wall_index[k]];
+        const double area = loaded_length(s, walls, s.wall_index[k]);
+        s.wall_stress[k] = -dot(wall.force, wall.inward_normal()) / area;
+        sum += s.wall_stress[k];
+        stiffness += wall.contact_stiffness / area;
+    }
+    const double n = double(s.wall_index.size());
+    s.stress = sum / n;
+    s.max_error = std::max(s.max_error, std::fabs(s.error()));
+    s.steps_within = std::fabs(s.error()) < s.def.tolerance ? s.steps_within + 1 : 0;
+    if (!s.enabled) return;
+    const double speed = stiffness > 0 ? s.def.alpha * n * (s.def.target - s.stress) / (stiffness * dt)
+                                       : (s.def.target > 0 ? s.def.max_speed : -s.def.max_speed);
+    for (std::size_t w : s.wall_index) set_normal_speed(s, walls[w], speed);
+}
+
+}  // namespace
+
 void apply_servos(std::vector<Servo>& servos, std::vector<Wall>& walls, double dt) {
     for (Servo& s : servos) {
+        if (s.def.mean) {
+            apply_mean_servo(s, walls, dt);
+            continue;
+        }
         double sum = 0.0;
         bool within = true;
         s.wall_stress.resize(s.wall_index.size());
@@ -53,9 +90,7 @@ void apply_servos(std::vector<Servo>& servos, std::vector<Wall>& walls, double d
                 speed = s.def.alpha * area / (wall.contact_stiffness * dt) * (s.def.target - stress);
             else
                 speed = s.def.target > 0 ? s.def.max_speed : -s.def.max_speed;
-            speed = std::clamp(speed, -s.def.max_speed, s.def.max_speed);
-            const Vec2 tangential = wall.velocity - dot(wall.velocity, n_in) * n_in;
-            wall.velocity = tangential + speed * n_in;
+            set_normal_speed(s, wall, speed);
         }
         s.stress = sum / double(s.wall_index.size());
         s.max_error = std::max(s.max_error, std::fabs(s.error()));

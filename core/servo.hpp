@@ -8,6 +8,15 @@
 // at the cap. The wall's tangential velocity is left as it is. Convergence is
 // per wall: every wall's stress within the tolerance for `hold` consecutive
 // steps (the mean of two walls can sit on target while each is off).
+// With `mean`, the servo holds the mean stress of its walls instead: every
+// wall moves at one speed, v = alpha (sigma_target - mean sigma) /
+// (dt mean_w(K_w / A_w)), which removes alpha of the mean's error per step,
+// and convergence is the mean's. For walls whose stresses differ for a
+// physical reason (the top and bottom of a simple shear cell, whose
+// frictional side walls carry part of the vertical load), separate laws
+// would each chase its own wall's stress and, their gains differing with
+// the walls' contacts, hold the mean off its target (a simple shear cell's
+// walls 4% above and 5% below, the mean 1% low).
 #pragma once
 
 #include <cstdint>
@@ -28,6 +37,7 @@ struct ServoDef {
     std::optional<std::pair<std::uint32_t, std::uint32_t>> span;
     double tolerance = 5e-3;            // relative stress error for convergence
     std::uint64_t hold = 100;           // steps the error must stay below tolerance
+    bool mean = false;                  // hold the walls' mean stress at one common speed
 };
 
 // What a script may change on a servo between runs (Scene::change_servo);
@@ -35,7 +45,7 @@ struct ServoDef {
 struct ServoChange {
     std::optional<double> target, alpha, max_speed, tolerance;
     std::optional<std::uint64_t> hold;
-    std::optional<bool> enabled;
+    std::optional<bool> enabled, mean;
 };
 
 struct Servo {

@@ -364,7 +364,7 @@ int servo_set_stress(lua_State* L) {
     return 0;
 }
 
-// servo:set{stress =, max_speed =, alpha =, tolerance =, hold =, enabled =}:
+// servo:set{stress =, max_speed =, alpha =, tolerance =, hold =, enabled =, mean =}:
 // the fields given change, the others stay; convergence is counted anew.
 int servo_set(lua_State* L) {
     Handle& h = check_handle(L, 1, kServoType, "servo:set");
@@ -380,12 +380,13 @@ int servo_set(lua_State* L) {
         c.hold = std::uint64_t(hold);
     }
     if (o.has("enabled")) c.enabled = o.boolean("enabled", true);
+    if (o.has("mean")) c.mean = o.boolean("mean", false);
     o.done();
     h.session->scene.change_servo(h.id, c);
     return 0;
 }
 
-// servo:get() -> {stress =, alpha =, max_speed =, tolerance =, hold =, enabled =}: the settings
+// servo:get() -> {stress =, alpha =, max_speed =, tolerance =, hold =, enabled =, mean =}: the settings
 // (stress is the target), what servo:set takes.
 int servo_get(lua_State* L) {
     const Servo& s = servo(L, "servo:get");
@@ -402,6 +403,8 @@ int servo_get(lua_State* L) {
     lua_setfield(L, -2, "hold");
     lua_pushboolean(L, s.enabled);
     lua_setfield(L, -2, "enabled");
+    lua_pushboolean(L, s.def.mean);
+    lua_setfield(L, -2, "mean");
     return 1;
 }
 

@@ -254,7 +254,7 @@ int scene_clump(lua_State* L) {
 }
 
 // scene:servo{walls = {w, ...}, stress =, alpha = 0.5, max_speed = 1, span = {wa, wb},
-//             tolerance = 5e-3, hold = 100}
+//             tolerance = 5e-3, hold = 100, mean = false}
 int scene_servo(lua_State* L) {
     Session& s = self(L, "scene:servo");
     Options o(L, 2, "scene:servo");
@@ -273,6 +273,7 @@ int scene_servo(lua_State* L) {
     const std::int64_t hold = o.integer("hold", std::int64_t(d.hold));
     require(hold > 0, "scene:servo", "hold", "> 0", hold);   // before the cast to unsigned
     d.hold = std::uint64_t(hold);
+    d.mean = o.boolean("mean", false);
     if (o.push("span") != LUA_TNIL) {
         if (!lua_istable(L, -1) || luaL_len(L, -1) != 2) raise(L, "scene:servo: span must be {wall, wall}");
         lua_rawgeti(L, -1, 1);

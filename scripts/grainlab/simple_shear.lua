@@ -33,28 +33,26 @@
 --   lean gamma, steps, converged, s_xx before and after, the lateral servo
 --   being off meanwhile); c.cell is the shear cell holding that lean, for start.
 -- start{scene, walls, lateral, vertical, cell, sigma_v = 1.2e6, inertial_number | omega,
---       diameter, density, pressure, ramp_gamma = 0, speed_factor = 10,
---       cap_inertial_number = 1e-3, max_speed,
+--       diameter, density, pressure, ramp_gamma = 0, speed_factor = 10, max_speed,
 --       alpha (the vertical servo's relaxation factor; default: the consolidation's),
 --       band = 2 diameter, sample_every = 20}
 --   The rate: w = I / (d sqrt(rho / p)) with p the mean stress at the start
 --   (pressure, default (sigma_v + sigma_h) / 2 of the servos' targets), or w
 --   directly. With ramp_gamma > 0, w grows linearly in time from 0 until gamma
 --   reaches ramp_gamma. The vertical servo's speed cap during shear is
---   max_speed, by default speed_factor x w_cap x H0 with w_cap the larger of w
---   and the rate of inertial number cap_inertial_number (1e-3) (the top and
---   bottom walls may then move speed_factor times as fast as a dilation rate
---   equal to that shear rate needs), never the consolidation's cap. The
---   margin is for the sample's stress fluctuations (force chains buckle),
---   which the servo must follow faster than the mean dilation: at 300 grains
---   a factor 2 let sigma_v stray 2.5% from its target, 10 kept it within
---   0.4%. Those fluctuations do not slow down with the shear rate (a
---   buckling force chain moves at the grains' own time scale), so the cap
---   must not fall with w in the quasi-static range: at I = 3e-5 (disks, mu_r
---   0.068, seed 1 unless said) 10 w H0 let sigma_v stray 4.6% (5148 grains),
---   7.0% (2000), 2.5% and 7.5% (600, seeds 1 and 2); the cap of I = 1e-4 held
---   it within 0.38% (2000) but not at 600 grains, seed 2 (1.6%); those of
---   3e-4 and 1e-3 within 0.49% there. The lateral servo is
+--   max_speed, by default speed_factor x w x H0 (the top and bottom walls may
+--   then move speed_factor times as fast as a dilation rate equal to the
+--   shear rate needs), never the consolidation's cap. The margin is for the
+--   sample's stress fluctuations (force chains buckle), which the servo must
+--   follow faster than the mean dilation: at 300 grains a factor 2 let
+--   sigma_v stray 2.5% from its target, 10 kept it within 0.4%. The vertical
+--   servo holds the mean of the top and bottom walls' stresses (servo:set{mean
+--   = true}, one speed for both): the two differ by the vertical load the
+--   frictional side walls carry (4% above and 5% below the target seen), and
+--   a law per wall, each chasing its own wall with a gain that depends on its
+--   contacts, held the mean off its target: at I = 3e-5, 600 disks (mu_r
+--   0.068), by 2.5%, 7.5% and 1.1% (seeds 1-3), up to 2.1% at 5148 grains;
+--   the mean law holds it within 0.03-0.07% there. The lateral servo is
 --   disabled: the side walls move with the cell. With `cell` (the
 --   consolidation's, c.cell) the shear goes on from the levelled lean in that
 --   cell; without, a new cell starts from the walls as they stand.
@@ -200,7 +198,6 @@ local start_spec = {
     pressure = {type = "number", check = options.above(0)},
     ramp_gamma = {type = "number", default = 0, check = options.closed(0, 0.5)},
     speed_factor = {type = "number", default = 10, check = options.above(0)},
-    cap_inertial_number = {type = "number", default = 1e-3, check = options.above(0)},
     max_speed = {type = "number", check = options.above(0)},
     alpha = {type = "number", check = options.open(0, 2)},
     band = {type = "number", check = options.at_least(0)},
@@ -305,12 +302,7 @@ function simple_shear.start(opts)
     local h0 = g0.height
     -- Time for the phase to reach ramp_gamma with w growing linearly from 0: w t_r / 2 = asin(ramp_gamma).
     local ramp_time = o.ramp_gamma > 0 and 2 * math.asin(o.ramp_gamma) / w or 0
-    -- The cap's rate: never below that of cap_inertial_number (needs d and rho to be known).
-    local w_cap = w
-    if o.diameter and o.density then
-        w_cap = math.max(w, o.cap_inertial_number / (o.diameter * math.sqrt(o.density / p)))
-    end
-    local max_speed = o.max_speed or o.speed_factor * w_cap * h0
+    local max_speed = o.max_speed or o.speed_factor * w * h0
     local run = {scene = scene, walls = walls, lateral = o.lateral, vertical = o.vertical, sigma_v = o.sigma_v,
                  omega = w, pressure = p, ramp_gamma = o.ramp_gamma, max_speed = max_speed,
                  diameter = o.diameter or 0, density = o.density or 0,
@@ -319,7 +311,8 @@ function simple_shear.start(opts)
     restore.protect({servos = {o.lateral, o.vertical}, walls = {walls.bottom, walls.right, walls.top, walls.left}},
                     function()
         o.lateral:set{enabled = false}
-        o.vertical:set{stress = o.sigma_v, max_speed = max_speed, alpha = o.alpha, enabled = true}
+        -- The mean of the top and bottom walls' stresses is sigma_v (see above, core/servo.hpp).
+        o.vertical:set{stress = o.sigma_v, max_speed = max_speed, alpha = o.alpha, enabled = true, mean = true}
         for _, name in ipairs{"left", "right"} do walls[name]:set_velocity(0, 0) end
         if o.cell then
             o.cell:restart{omega = w, ramp_time = ramp_time}

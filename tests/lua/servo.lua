@@ -93,6 +93,47 @@ do
     print(string.format("ok: alpha 1 reaches the target in one step (error %.2g)", servo:error()))
 end
 
+-- mean = true: the mean stress of two walls of different stiffness (a top wall
+-- of kn 1e8 and a bottom wall of kn 1e7 on the same three fixed disks) is held,
+-- both walls moving at one speed along their inward normals; the mean's error
+-- shrinks by exactly (1 - alpha) per step while the two walls' stresses stay
+-- apart (their ratio is set by their stiffnesses).
+do
+    local r, L, kn, dt, o = 1e-3, 0.02, 1e8, 1e-7, 1e-6
+    local scene = grainlab.scene{dt = dt}
+    local m = scene:material{kn = kn, ks = 0.5 * kn, friction = 0}
+    local top_m = scene:material{kn = kn, ks = 0.5 * kn, friction = 0}
+    local bottom_m = scene:material{kn = 0.1 * kn, ks = 0.05 * kn, friction = 0}
+    for k = 1, 3 do scene:disk{x = -0.006 + 0.004 * (k - 1), y = 0, radius = r, material = m, fix = {x = true, y = true, rotation = true}} end
+    local top = scene:wall{from = {0.5 * L, r - o}, to = {-0.5 * L, r - o}, material = top_m}
+    local bottom = scene:wall{from = {-0.5 * L, -r + o}, to = {0.5 * L, -r + o}, material = bottom_m}
+    local k_top, k_bottom = kn * kn / (kn + kn), kn * 0.1 * kn / (kn + 0.1 * kn)
+    local mean0 = 0.5 * (3 * k_top * o + 3 * k_bottom * o) / L
+    local alpha = 0.5
+    local servo = scene:servo{walls = {top, bottom}, stress = 2 * mean0, alpha = alpha, max_speed = 1e3, mean = true}
+    if servo:get().mean ~= true then error("servo:get().mean after scene:servo{mean = true}") end
+    scene:step(1)
+    check.near(servo:stress(), mean0, 1e-12, "mean law: measured mean stress before the walls move")
+    local prev, worst, n = servo:error(), 0, 0
+    while math.abs(prev) > 1e-7 do
+        local _, vt = top:velocity()
+        local _, vb = bottom:velocity()
+        if math.abs(vt + vb) > 1e-12 * math.abs(vt) or vt >= 0 then
+            error(string.format("mean law: wall velocities %g (top) and %g (bottom), want one inward speed", vt, vb))
+        end
+        scene:step(1)
+        local e = servo:error()
+        worst = math.max(worst, math.abs(e / prev - (1 - alpha)))
+        prev, n = e, n + 1
+        if n > 200 then error("mean law: no convergence in 200 steps, error " .. e) end
+    end
+    if worst > 1e-5 then error(string.format("mean law: error ratio off 1 - alpha by %.3g", worst)) end
+    local st = servo:wall_stresses()
+    check.near(st[1] / st[2], k_top / k_bottom, 1e-6, "mean law: the walls' stresses stay apart, ratio k_top / k_bottom")
+    print(string.format("ok: mean law: the mean's error ratio = 1 - alpha to %.2g over %d steps, one speed for both walls",
+                        worst, n))
+end
+
 -- The cap: a large error moves the wall inward at exactly max_speed.
 do
     local scene, wall, servo = rigid{alpha = 0.5, overlaps = {1e-6}, factor = 1e4, max_speed = 0.25}
