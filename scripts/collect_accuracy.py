@@ -28,6 +28,8 @@ METRICS = {"biaxial": ["q_max", "q_res", "E", "nu", "eps_v_max"],
 # The metrics the recommendations are judged on (eps_v,max and dilatancy are
 # small numbers whose relative change is large: they are shown, not judged).
 JUDGED = {"biaxial": ["q_max", "q_res", "E", "nu"], "simple_shear": ["stress_ratio_max", "theta_sigma_25"]}
+# The peak strength alone (the study's rate is chosen on it).
+PEAK = {"biaxial": ["q_max"], "simple_shear": ["stress_ratio_max"]}
 KNOBS = ["rate", "dt_safety", "damping", "skin", "kr", "size"]
 FAMILY = {"clumps": "CP", "disks": "RL"}
 
@@ -205,15 +207,17 @@ def main(argv):
                             moves = ", ".join(f"I = {v}: {error_at_zero(sv, ref, m, e0[m]) * 100:+.1f}%"
                                               for v, sv in s.items())
                             md.append(f"- {m}: I -> 0: {r0:.4g} ({moves})")
-                        # The recommendation: the largest rate whose judged changes from I -> 0 are within tol.
-                        for tol in (0.01, 0.03, 0.10):
-                            ok = []
-                            for v, sv in s.items():
-                                errs = [abs(error_at_zero(sv, ref, m, e0[m])) for m in JUDGED[example]]
-                                if max(errs) <= tol:
-                                    ok.append((float(v), sv["wall"][0], max(errs)))
-                            best = max(ok) if ok else None
-                            recommend.setdefault((example, family), {})[tol] = best
+                        # The recommendation: the largest rate whose judged changes from I -> 0 are within tol
+                        # (all the judged results; the peak strength alone).
+                        for judged, key in ((JUDGED, "all"), (PEAK, "peak")):
+                            for tol in (0.01, 0.03, 0.10):
+                                ok = []
+                                for v, sv in s.items():
+                                    errs = [abs(error_at_zero(sv, ref, m, e0[m])) for m in judged[example]]
+                                    if max(errs) <= tol:
+                                        ok.append((float(v), sv["wall"][0], max(errs)))
+                                best = max(ok) if ok else None
+                                recommend.setdefault((example, family, key), {})[tol] = best
                     md.append("")
                     for m in METRICS[example]:
                         xs = [sv["wall"][0] for sv in s.values()]
@@ -249,13 +253,14 @@ def main(argv):
                "peak tau/sigma_v, theta_sigma at 25%) are all within the target of the I -> 0 extrapolation, "
                "with the CPU time of one run there (single thread: its wall time on an idle machine). The other knobs at the study's settings (dt_safety 0.8, "
                "local damping 0.7, skin 0.2 r, k_r 500 N m per body, full size).", "",
-               "| test | family | 1% | 3% | 10% |", "|---|---|---|---|---|"]
-        for (example, family), by_tol in recommend.items():
+               "| test | family | judged on | 1% | 3% | 10% |", "|---|---|---|---|---|---|"]
+        for (example, family, key), by_tol in recommend.items():
             cells = []
             for tol in (0.01, 0.03, 0.10):
                 b = by_tol.get(tol)
                 cells.append(f"I = {b[0]:g} ({b[1]:.0f} s, {b[2] * 100:.1f}%)" if b else "none run")
-            md.append(f"| {example} | {FAMILY[family]} | " + " | ".join(cells) + " |")
+            on = ", ".join(JUDGED[example] if key == "all" else PEAK[example])
+            md.append(f"| {example} | {FAMILY[family]} | {on} | " + " | ".join(cells) + " |")
         md.append("")
     if choices:
         md += knob_recommendations(choices)
