@@ -24,7 +24,7 @@ local p = grainlab.params{
     seeds = 3,                  -- seeds 1..seeds
     biaxial_count = 5792,
     shear_count = 5148,
-    inertial_number = 1e-4,
+    inertial_number = 3e-5,      -- the rate for 3% on the peak strength (docs/study.md)
     biaxial_extra = "",         -- further key=value for every biaxial run, e.g. "final_strain=0.03"
     shear_extra = "",           -- further key=value for every simple shear run, e.g. "final_gamma=0.05"
     jobs = 0,                   -- runs at once (0: the core count)
