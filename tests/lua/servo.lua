@@ -52,6 +52,23 @@ local function rigid(o)
     return scene, wall, servo, sigma0
 end
 
+-- Steps until the servo's error falls to ~1e-7 (below that the ratio is
+-- blurred by the round-off of the overlap: 1e-19 m on 1e-6 m, i.e. 1e-13 of
+-- the stress); returns the largest |error ratio - (1 - alpha)| over the steps
+-- and their number. `each` (optional) runs before every step.
+local function error_ratios(scene, servo, alpha, label, each)
+    local prev, worst, n = servo:error(), 0, 0
+    while math.abs(prev) > 1e-7 do
+        if each then each() end
+        scene:step(1)
+        local e = servo:error()
+        worst = math.max(worst, math.abs(e / prev - (1 - alpha)))
+        prev, n = e, n + 1
+        if n > 200 then error(label .. ": no convergence in 200 steps, error " .. e) end
+    end
+    return worst, n
+end
+
 -- error(n) = (1 - alpha)^n error(0): compare each step's error with the last.
 local three = {1e-6, 2e-6, 0.5e-6}
 for _, case in ipairs{{alpha = 0.3, overlaps = {1e-6}}, {alpha = 0.5, overlaps = {1e-6}},
@@ -65,18 +82,8 @@ for _, case in ipairs{{alpha = 0.3, overlaps = {1e-6}}, {alpha = 0.5, overlaps =
     local scene, _, servo, sigma0 = rigid(case)
     scene:step(1)
     check.near(servo:stress(), sigma0, 1e-12, label .. ": measured stress before the wall moves")
-    local prev = servo:error()
-    check.near(prev, -0.5, 1e-12, label .. ": initial stress error (target twice the initial stress)")
-    local worst, n = 0, 0
-    -- Until the error reaches ~1e-7: below that the ratio is blurred by the
-    -- round-off of the overlap (1e-19 m on 1e-6 m, i.e. 1e-13 of the stress).
-    while math.abs(prev) > 1e-7 do
-        scene:step(1)
-        local e = servo:error()
-        worst = math.max(worst, math.abs(e / prev - (1 - alpha)))
-        prev, n = e, n + 1
-        if n > 200 then error("no convergence in 200 steps, error " .. e) end
-    end
+    check.near(servo:error(), -0.5, 1e-12, label .. ": initial stress error (target twice the initial stress)")
+    local worst, n = error_ratios(scene, servo, alpha, label)
     -- Round-off: a relative stress error of ~1e-13 over errors >= 1e-7 gives ratios good to ~1e-6.
     if worst > 1e-5 then
         error(string.format("%s: error ratio off 1 - alpha by %.3g", label, worst))
@@ -114,19 +121,13 @@ do
     if servo:get().mean ~= true then error("servo:get().mean after scene:servo{mean = true}") end
     scene:step(1)
     check.near(servo:stress(), mean0, 1e-12, "mean law: measured mean stress before the walls move")
-    local prev, worst, n = servo:error(), 0, 0
-    while math.abs(prev) > 1e-7 do
+    local worst, n = error_ratios(scene, servo, alpha, "mean law", function()
         local _, vt = top:velocity()
         local _, vb = bottom:velocity()
         if math.abs(vt + vb) > 1e-12 * math.abs(vt) or vt >= 0 then
             error(string.format("mean law: wall velocities %g (top) and %g (bottom), want one inward speed", vt, vb))
         end
-        scene:step(1)
-        local e = servo:error()
-        worst = math.max(worst, math.abs(e / prev - (1 - alpha)))
-        prev, n = e, n + 1
-        if n > 200 then error("mean law: no convergence in 200 steps, error " .. e) end
-    end
+    end)
     if worst > 1e-5 then error(string.format("mean law: error ratio off 1 - alpha by %.3g", worst)) end
     local st = servo:wall_stresses()
     check.near(st[1] / st[2], k_top / k_bottom, 1e-6, "mean law: the walls' stresses stay apart, ratio k_top / k_bottom")

@@ -16,20 +16,12 @@
 --   grainlab simple_shear_slow.lua [seed=2 count=600]
 local p = grainlab.params{count = 600, seed = 2}
 local check = require("check")
-local sample = require("grainlab.sample")
 local simple_shear = require("grainlab.simple_shear")
 local measure = require("grainlab.measure")
 
-local side = 0.12 * math.sqrt(p.count / 5148)
-local density, diameter, I = 2650, 1.75e-3, 3e-5
-local scene = grainlab.scene{local_damping = 0.7}
-local grain = scene:material{density = density, kn = 5e8, ks = 2.5e8, friction = 0.5,
-                             rolling_friction = grainlab.equivalent_rolling_friction(0.49), rolling_stiffness = 500}
-local wall = scene:material{kn = 5e8, ks = 2.5e8, friction = 0.5}
-local walls = scene:box{xmin = 0, ymin = 0, xmax = side, ymax = side, material = wall, extend = 0.25}
-sample.generate{scene = scene, material = grain, region = {0, 0, side, side}, count = p.count,
-                radius = {0.75e-3, 1.0e-3}, porosity = 0.14, seed = p.seed, quiet = true}
-local lateral, vertical, c = simple_shear.consolidate{scene = scene, walls = walls, wall_material = wall, quiet = true}
+local s = require("shear_sample").consolidated{count = p.count, seed = p.seed, delta = 0.49}
+local scene, walls, lateral, vertical, c = s.scene, s.walls, s.lateral, s.vertical, s.c
+local density, diameter, I = s.density, s.diameter, 3e-5
 local h0 = measure.geometry(walls).height
 local run = simple_shear.start{scene = scene, walls = walls, lateral = lateral, vertical = vertical, cell = c.cell,
                                inertial_number = I, diameter = diameter, density = density, ramp_gamma = 0.002}

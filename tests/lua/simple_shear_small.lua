@@ -33,20 +33,12 @@
 --      it) continued to 3% is bit-identical to the uninterrupted run (state hash).
 local p = grainlab.params{count = 600, dir = "simple-shear-small"}
 local check = require("check")
-local sample = require("grainlab.sample")
 local simple_shear = require("grainlab.simple_shear")
 
 os.execute("mkdir -p " .. string.format("%q", p.dir))
-local side = 0.12 * math.sqrt(p.count / 5148)
-local density, diameter = 2650, 1.75e-3
-local scene = grainlab.scene{local_damping = 0.7}
-local grain = scene:material{density = density, kn = 5e8, ks = 2.5e8, friction = 0.5,
-                             rolling_friction = grainlab.equivalent_rolling_friction(1.10), rolling_stiffness = 500}
-local wall = scene:material{kn = 5e8, ks = 2.5e8, friction = 0.5}
-local walls = scene:box{xmin = 0, ymin = 0, xmax = side, ymax = side, material = wall, extend = 0.25}
-sample.generate{scene = scene, material = grain, region = {0, 0, side, side}, count = p.count,
-                radius = {0.75e-3, 1.0e-3}, porosity = 0.14, seed = 1, quiet = true}
-local lateral, vertical, c = simple_shear.consolidate{scene = scene, walls = walls, wall_material = wall, quiet = true}
+local s = require("shear_sample").consolidated{count = p.count, seed = 1, delta = 1.10}
+local scene, walls, lateral, vertical, c = s.scene, s.walls, s.lateral, s.vertical, s.c
+local density, diameter = s.density, s.diameter
 local measure = require("grainlab.measure")
 local sxx, syy, sxy = scene:stress(measure.geometry(walls).area)
 local theta0 = grainlab.principal(sxx, syy, sxy)
