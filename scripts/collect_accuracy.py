@@ -130,9 +130,11 @@ def knob_recommendations(choices):
                 continue
             v, cpu, worst, se = min(ok, key=lambda c: c[1])
             if worst == 0 and se == 0:
-                cells.append(f"{v} (the reference, {cpu:.3g} s)")
+                others = [c for c in values if c[2] > 0]
+                one_seed = others and all(c[3] != c[3] for c in others)
+                cells.append(f"{v} (the reference, {cpu:.3g} s{'; the others one seed: not resolved' if one_seed else ''})")
                 continue
-            unresolved = " (not resolved)" if se == se and se >= tol else ""
+            unresolved = " (one seed: not resolved)" if se != se else (" (not resolved)" if se >= tol else "")
             cells.append(f"{v} ({cpu:.3g} s, {worst * 100:.1f}% ± {se * 100:.1f}%){unresolved}")
         md.append(f"| {example} | {FAMILY[family]} | {knob} | " + " | ".join(cells) + " |")
     return md + [""]
@@ -196,6 +198,10 @@ def main(argv):
                         for v, sv in s.items():
                             judged = [(abs(change(sv, ref, m)), change_error(sv, ref, m)) for m in JUDGED[example]]
                             worst, se = max(judged, key=lambda c: c[0]) if v != ref_v else (0.0, 0.0)
+                            # The shear's local damping keeps the sample bit for bit (it acts after the
+                            # consolidation): one seed is a paired comparison, not resolved by the seeds' scatter.
+                            if knob == "damping" and v != "0+v" and se != se:
+                                se = 0.0
                             choices.setdefault((example, family, knob), []).append((v, sv["wall"][0], worst, se))
                     if knob == "rate":
                         md += ["", "Extrapolated to I -> 0 (linear in I through the two smallest rates, paired by "
