@@ -85,7 +85,7 @@ def conditions(rows, example, deltas, h5):
         lines.append(f"| {FAMILY[family].split(' ')[0]} | " + " | ".join(cells) + " |")
         g[f"{family}_held"] = np.array(held_n)
     g.attrs["not_held"] = len(failed)
-    lines += [""] + ([f"**Not held ({len(failed)} runs; their entries are not to be trusted):** "
+    lines += [""] + ([f"**Not held ({len(failed)} run{'s' if len(failed) > 1 else ''}; the entries over them are not to be trusted):** "
                       + ", ".join(failed), ""] if failed else ["Every run held them.", ""])
     return lines
 
