@@ -42,36 +42,15 @@ void set_normal_speed(const Servo& s, Wall& wall, double speed) {
     wall.velocity = tangential + speed * n_in;
 }
 
-// The mean-stress law: one speed for every wall (see servo.hpp).
-void apply_mean_servo(Servo& s, std::vector<Wall>& walls, double dt) {
-    double sum = 0.0, stiffness = 0.0;   // sum of the walls' stresses; of K_w / A_w
-    s.wall_stress.resize(s.wall_index.size());
-    for (std::size_t k = 0; k < s.wall_index.size(); ++k) {
-        const Wall& wall = walls[s.wall_index[k]];
-        const double area = loaded_length(s, walls, s.wall_index[k]);
-        s.wall_stress[k] = -dot(wall.force, wall.inward_normal()) / area;
-        sum += s.wall_stress[k];
-        stiffness += wall.contact_stiffness / area;
-    }
-    const double n = double(s.wall_index.size());
-    s.stress = sum / n;
-    s.max_error = std::max(s.max_error, std::fabs(s.error()));
-    s.steps_within = std::fabs(s.error()) < s.def.tolerance ? s.steps_within + 1 : 0;
-    if (!s.enabled) return;
-    const double speed = stiffness > 0 ? s.def.alpha * n * (s.def.target - s.stress) / (stiffness * dt)
-                                       : (s.def.target > 0 ? s.def.max_speed : -s.def.max_speed);
-    for (std::size_t w : s.wall_index) set_normal_speed(s, walls[w], speed);
-}
+// A wall (or, for the mean law, every wall) without contacts moves at the cap towards the target.
+double speed_without_contacts(const Servo& s) { return s.def.target > 0 ? s.def.max_speed : -s.def.max_speed; }
 
 }  // namespace
 
 void apply_servos(std::vector<Servo>& servos, std::vector<Wall>& walls, double dt) {
     for (Servo& s : servos) {
-        if (s.def.mean) {
-            apply_mean_servo(s, walls, dt);
-            continue;
-        }
         double sum = 0.0;
+        double stiffness = 0.0;   // the mean law's sum of K_w / A_w
         bool within = true;
         s.wall_stress.resize(s.wall_index.size());
         for (std::size_t k = 0; k < s.wall_index.size(); ++k) {
@@ -84,16 +63,28 @@ void apply_servos(std::vector<Servo>& servos, std::vector<Wall>& walls, double d
             sum += stress;
             s.wall_stress[k] = stress;
             within = within && std::fabs(s.relative(stress)) < s.def.tolerance;
+            if (s.def.mean) {
+                stiffness += wall.contact_stiffness / area;
+                continue;
+            }
             if (!s.enabled) continue;
-            double speed;
-            if (wall.contact_stiffness > 0)
-                speed = s.def.alpha * area / (wall.contact_stiffness * dt) * (s.def.target - stress);
-            else
-                speed = s.def.target > 0 ? s.def.max_speed : -s.def.max_speed;
+            const double speed = wall.contact_stiffness > 0
+                                     ? s.def.alpha * area / (wall.contact_stiffness * dt) * (s.def.target - stress)
+                                     : speed_without_contacts(s);
             set_normal_speed(s, wall, speed);
         }
-        s.stress = sum / double(s.wall_index.size());
+        const double n = double(s.wall_index.size());
+        s.stress = sum / n;
         s.max_error = std::max(s.max_error, std::fabs(s.error()));
+        if (s.def.mean) {
+            // The mean law (servo.hpp): one speed for every wall, convergence on the mean.
+            within = std::fabs(s.error()) < s.def.tolerance;
+            if (s.enabled) {
+                const double speed = stiffness > 0 ? s.def.alpha * n * (s.def.target - s.stress) / (stiffness * dt)
+                                                   : speed_without_contacts(s);
+                for (std::size_t w : s.wall_index) set_normal_speed(s, walls[w], speed);
+            }
+        }
         s.steps_within = within ? s.steps_within + 1 : 0;
     }
 }
