@@ -28,25 +28,16 @@ add_executable(grainlab main.cpp)
 target_link_libraries(grainlab PRIVATE grainlab_lua grainlab_warnings)
 target_compile_definitions(grainlab PRIVATE GRAINLAB_VERSION="${PROJECT_VERSION}"
                                             GRAINLAB_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
-# The commit the outputs record (lua-bindings/provenance.cpp), as of the last
-# configure (tools/build.sh and tools/test.sh configure every time), with
-# "-dirty" when the tree had uncommitted changes. Only provenance.cpp sees it,
-# so a new commit recompiles one file.
-set(grainlab_commit "unknown")
-find_package(Git QUIET)
-if(Git_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                  OUTPUT_VARIABLE head RESULT_VARIABLE failed OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(NOT failed)
-    set(grainlab_commit ${head})
-    execute_process(COMMAND ${GIT_EXECUTABLE} diff --quiet HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                    RESULT_VARIABLE dirty ERROR_QUIET)
-    if(dirty)
-      string(APPEND grainlab_commit "-dirty")
-    endif()
-  endif()
-endif()
-set_source_files_properties(provenance.cpp PROPERTIES COMPILE_DEFINITIONS GRAINLAB_GIT_COMMIT="${grainlab_commit}")
+# The commit the outputs record (lua-bindings/provenance.cpp), as of the
+# build, not of the last configure: write_commit.cmake runs at every build and
+# rewrites grainlab_commit.inc only when HEAD or its "-dirty" changes.
+add_custom_target(grainlab_commit_header
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/grainlab_commit.inc
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/write_commit.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/grainlab_commit.inc
+  VERBATIM)
+add_dependencies(grainlab_lua grainlab_commit_header)
+target_include_directories(grainlab_lua PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 
 # build/grainlab, where the README says it is.
 set_target_properties(grainlab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

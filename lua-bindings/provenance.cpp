@@ -9,11 +9,9 @@
 #ifndef GRAINLAB_VERSION
 #define GRAINLAB_VERSION "unknown"
 #endif
-// The commit of the source tree when the build was configured, "-dirty" when
-// it had uncommitted changes (lua-bindings/CMakeLists.txt).
-#ifndef GRAINLAB_GIT_COMMIT
-#define GRAINLAB_GIT_COMMIT "unknown"
-#endif
+// The commit of the source tree at the build, "-dirty" when it had
+// uncommitted changes: written at every build (lua-bindings/write_commit.cmake).
+#include "grainlab_commit.inc"
 
 namespace grainlab::lua {
 namespace {

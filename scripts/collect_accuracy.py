@@ -128,9 +128,9 @@ def knob_recommendations(choices):
             if not ok:
                 cells.append("none run")
                 continue
-            v, cpu, worst, se = min(ok, key=lambda c: c[1])
-            if worst == 0 and se == 0:
-                others = [c for c in values if c[2] > 0]
+            v, cpu, worst, se, is_reference = min(ok, key=lambda c: c[1])
+            if is_reference:
+                others = [c for c in values if not c[4]]
                 one_seed = others and all(c[3] != c[3] for c in others)
                 cells.append(f"{v} (the reference, {cpu:.3g} s{'; the others one seed: not resolved' if one_seed else ''})")
                 continue
@@ -155,7 +155,8 @@ def main(argv):
           "script (generation, consolidation, shear), single thread (= its wall time on an idle machine; the "
           "machine was shared, which inflates wall times), seed mean.", ""]
     recommend = {}
-    choices = {}   # (example, family, knob) -> [(value, cpu, largest judged |change|, its standard error)]
+    # (example, family, knob) -> [(value, cpu, largest judged |change|, its standard error, is the reference)]
+    choices = {}
     with h5py.File(os.path.join(out, "accuracy.h5"), "w") as h5:
         for example in ("biaxial", "simple_shear"):
             ex_rows = [r for r in rows if r["example"] == example]
@@ -202,7 +203,7 @@ def main(argv):
                             # consolidation): one seed is a paired comparison, not resolved by the seeds' scatter.
                             if knob == "damping" and v != "0+v" and se != se:
                                 se = 0.0
-                            choices.setdefault((example, family, knob), []).append((v, sv["wall"][0], worst, se))
+                            choices.setdefault((example, family, knob), []).append((v, sv["wall"][0], worst, se, v == ref_v))
                     if knob == "rate":
                         md += ["", "Extrapolated to I -> 0 (linear in I through the two smallest rates, paired by "
                                "seed), and each rate's change from it:", ""]
