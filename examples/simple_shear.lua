@@ -6,6 +6,8 @@
 --   grainlab examples/simple_shear.lua                           2000 disks with rolling resistance (RL)
 --   grainlab examples/simple_shear.lua family=clumps delta=1.10  binary clumps (CP)
 --   grainlab examples/simple_shear.lua count=5148                the paper's full size (120 x 120 mm)
+--   grainlab examples/simple_shear.lua recipe=consolidation porosity=0.152
+--                                      porosity 0.152 after consolidation (not at generation)
 -- Writes out/simple_shear-<family>/: VTK frames, history.h5 (results and
 -- their definitions as root attributes) and simple_shear.png (theta_sigma and
 -- theta_strain_rate, tau/sigma_v and eps_v against gamma).
@@ -13,6 +15,7 @@ local sample = require("grainlab.sample")
 local paper = require("grainlab.paper")
 local simple_shear = require("grainlab.simple_shear")
 local measure = require("grainlab.measure")
+local biaxial = require("grainlab.biaxial")
 
 local p = grainlab.params{
     family = "disks",          -- "disks" (RL: rolling resistance) or "clumps" (CP: binary clumps)
@@ -26,7 +29,9 @@ local p = grainlab.params{
     final_gamma = 0.25,
     ramp = 0.002,              -- gamma over which w ramps up linearly (0: abrupt start)
     tolerance = 0.01,          -- sigma_v may leave its target by this (relative) before a warning
-    porosity = 0.14,
+    porosity = 0.14,           -- the target: at generation (recipe "generation") or after consolidation
+    recipe = "generation",     -- "generation" or "consolidation" (reduced friction while consolidating, biaxial.prepare)
+    porosity_generation = 0.2, -- recipe "consolidation": the loose generation the consolidation starts from
     damping = 0.7,             -- local damping (PFC's legacy value)
     shear_damping = -1,        -- local damping from the start of shear on (< 0: damping throughout)
     viscous = 0,               -- viscous normal damping of the grains' contacts, fraction of critical
@@ -38,6 +43,9 @@ local p = grainlab.params{
     plot = true,               -- draw the PNG at the end
     threads = 1,               -- 1 to 64: the same results bit for bit
 }
+if p.recipe ~= "generation" and p.recipe ~= "consolidation" then
+    error("recipe must be 'generation' or 'consolidation', got '" .. p.recipe .. "'")
+end
 if p.family ~= "disks" and p.family ~= "clumps" then
     error("family must be 'disks' or 'clumps', got '" .. p.family .. "'")
 end
@@ -58,11 +66,33 @@ local walls = scene:box{xmin = 0, ymin = 0, xmax = side, ymax = side, material =
 print(string.format("simple shear: %d grains (%s) in %.1f x %.1f mm", p.count, label, side * 1e3, side * 1e3))
 
 local t0 = os.clock()
+local by_generation = p.recipe == "generation"
 local _, generated = sample.generate{scene = scene, material = grain, region = {0, 0, side, side}, count = p.count,
-                                     radius = {0.75e-3, 1.0e-3}, porosity = p.porosity, seed = p.seed,
+                                     radius = {0.75e-3, 1.0e-3}, seed = p.seed,
+                                     porosity = by_generation and p.porosity or p.porosity_generation,
                                      template = p.family == "clumps" and scene:clump_template{delta = p.delta} or nil}
-local lateral, vertical, consolidated = simple_shear.consolidate{scene = scene, walls = walls, sigma_v = p.sigma_v,
-                                                                 sigma_h = p.sigma_h, wall_material = wall}
+local lateral, vertical, consolidated, friction_factor
+if by_generation then
+    lateral, vertical, consolidated = simple_shear.consolidate{scene = scene, walls = walls, sigma_v = p.sigma_v,
+                                                               sigma_h = p.sigma_h, wall_material = wall}
+else
+    -- Copies of the generated sample consolidated with the grains' friction reduced, until the
+    -- porosity after consolidation is the target (biaxial.prepare's search, this test's consolidation).
+    local wall_index = wall:id() + 1
+    local prep = biaxial.prepare{scene = scene, walls = walls, material = grain, stress = {p.sigma_h, p.sigma_v},
+                                 porosity = p.porosity, checkpoint = out .. "/generated.ckpt.h5",
+                                 consolidate_with = function(c)
+                                     return simple_shear.consolidate{scene = c.scene, walls = c.walls,
+                                                                     sigma_v = p.sigma_v, sigma_h = p.sigma_h,
+                                                                     wall_material = c.scene:materials()[wall_index],
+                                                                     quiet = true}
+                                 end}
+    scene:close()
+    -- From here on the chosen copy is the scene.
+    scene, walls, grain, lateral, vertical = prep.scene, prep.walls, prep.material, prep.lateral, prep.axial
+    consolidated, friction_factor = prep.consolidation, prep.friction
+    scene:set{threads = p.threads}
+end
 local sxx, syy, sxy = scene:stress(measure.geometry(walls).area)
 local theta_consolidated = grainlab.principal(sxx, syy, sxy)
 if theta_consolidated < 0 then theta_consolidated = theta_consolidated + 180 end
@@ -101,7 +131,9 @@ local attributes = {family = p.family, grains = p.count, inertial_number = p.ine
                     vertical_max_speed = run.max_speed, shear_steps = sheared.steps,
                     sigma_v_max_deviation = sheared.max_deviation, sigma_v_held = sheared.held and 1 or 0,
                     sigma_v_tolerance = p.tolerance, porosity_generation = generated.porosity,
-                    porosity_shear_start = rows[1].porosity, theta_sigma_consolidated = theta_consolidated}
+                    porosity_shear_start = rows[1].porosity, theta_sigma_consolidated = theta_consolidated,
+                    recipe = p.recipe, porosity_target = p.porosity,
+                    consolidation_friction_factor = friction_factor or 1}
 for k, v in pairs(consolidated) do
     if type(v) == "boolean" then v = v and 1 or 0 end
     if type(v) == "number" or type(v) == "string" then attributes["consolidation_" .. k] = v end

@@ -149,6 +149,7 @@ local prepare_spec = {
     max_trials = {type = "integer", default = 8, check = options.at_least(2)},
     checkpoint = {type = "string", required = true},
     consolidate = {type = "table"},
+    consolidate_with = {type = "function"},
     quiet = {type = "boolean", default = false},
 }
 
@@ -163,7 +164,12 @@ local prepare_spec = {
 -- contacts, no overlaps), so that the consolidation makes the packing.
 --   local prep = biaxial.prepare{scene =, walls =, material =, stress = {sx, sy}, porosity = 0.15,
 --       checkpoint = "out/generated.ckpt.h5", friction = {0, 1} (the bracket of f),
---       tolerance = 0.002, max_trials = 8, consolidate = {options for biaxial.consolidate}}
+--       tolerance = 0.002, max_trials = 8, consolidate = {options for biaxial.consolidate},
+--       consolidate_with = function(c) ... end}
+--   consolidate_with: another consolidation in each trial (default biaxial.consolidate), called with
+--       the options `consolidate` plus the trial copy's scene and walls, stress and quiet = true;
+--       it returns (lateral servo, axial servo, report with .porosity), as biaxial.consolidate.
+--       The simple shear test passes simple_shear.consolidate this way.
 --   prep.scene, prep.walls, prep.material, prep.lateral, prep.axial: the chosen copy (a new scene:
 --       use it, not the original, from here on); prep.porosity, prep.friction (f),
 --       prep.consolidation (its report), prep.trials = {{friction =, porosity =}, ...}
@@ -187,7 +193,7 @@ function biaxial.prepare(opts)
         local c = {}
         for k, v in pairs(o.consolidate or {}) do c[k] = v end
         c.scene, c.walls, c.stress, c.quiet = scene, walls, o.stress, true
-        local lateral, axial, report = biaxial.consolidate(c)
+        local lateral, axial, report = (o.consolidate_with or biaxial.consolidate)(c)
         local t = {scene = scene, walls = walls, material = material, lateral = lateral, axial = axial,
                    consolidation = report, friction = mu, porosity = report.porosity}
         trials[#trials + 1] = {friction = mu, porosity = report.porosity, steps = report.steps}

@@ -98,6 +98,10 @@ add_test(NAME lua_biaxial_protocol COMMAND grainlab ${lua_dir}/biaxial_protocol.
 add_test(NAME lua_biaxial_example COMMAND grainlab ${lua_dir}/biaxial_example.lua exe=${exe}
          example=${PROJECT_SOURCE_DIR}/examples/biaxial.lua out=${CMAKE_CURRENT_BINARY_DIR}/biaxial-example
          WORKING_DIRECTORY ${lua_dir})
+# examples/simple_shear.lua recipe=consolidation: the target porosity after consolidation.
+add_test(NAME lua_simple_shear_porosity COMMAND grainlab ${lua_dir}/simple_shear_porosity.lua exe=${exe}
+         example=${PROJECT_SOURCE_DIR}/examples/simple_shear.lua out=${CMAKE_CURRENT_BINARY_DIR}/simple-shear-porosity
+         WORKING_DIRECTORY ${lua_dir})
 expect(biaxial_sigma2_warning ../../examples/biaxial.lua
        "count=300 inertial_number=1e-3 final_strain=0.02 frames=1 tolerance=1e-4 out=${CMAKE_CURRENT_BINARY_DIR}/biaxial-warn"
        ok "biaxial.shear: warning: sigma_2 = .* off the confining stress")
