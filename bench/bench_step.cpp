@@ -120,6 +120,35 @@ void threads(benchmark::State& state) {
     time_steps(state, s);
 }
 
+// Friction's own cost, with the rearrangements taken out: the frictionless
+// packing with its top wall stopped and settled, stepped as it is and with
+// friction switched on. Under compression the two differ in how often the pair
+// list is rebuilt, not in the contact law: the frictionless packing rearranges
+// (a rebuild every ~30 steps against ~360 with friction), and the frictional
+// one with friction switched off collapses (every ~25). At rest, friction
+// switched on moves nothing, so both rebuild as rarely and the rows differ by
+// the tangential law alone.
+const grainlab::Scene& held_packing() {
+    static const grainlab::Scene held = [] {
+        const Packing& moving = packing(5792, Law::frictionless);
+        grainlab::Scene s = *moving.scene;
+        grainlab::WallMotion stop;
+        stop.velocity = grainlab::Vec2{0.0, 0.0};
+        s.set_wall_motion(moving.top_wall, stop);
+        s.step(5000);
+        return s;
+    }();
+    return held;
+}
+
+void held(benchmark::State& state, double friction) {
+    grainlab::Scene s = held_packing();
+    grainlab::Material m = s.materials().materials[0];
+    m["friction"] = friction;
+    s.set_material(0, m);
+    time_steps(state, s);
+}
+
 void frictionless(benchmark::State& state) { run(state, Law::frictionless); }
 void frictional(benchmark::State& state) { run(state, Law::frictional); }
 void rolling(benchmark::State& state) { run(state, Law::rolling); }
@@ -133,6 +162,8 @@ BENCHMARK_CAPTURE(effect, plus_rolling, Effect::rolling)->Unit(benchmark::kMilli
 BENCHMARK_CAPTURE(effect, plus_viscous, Effect::viscous)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_CAPTURE(effect, plus_energy, Effect::energy)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_CAPTURE(effect, plus_gravity, Effect::gravity)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK_CAPTURE(held, frictionless, 0.0)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK_CAPTURE(held, frictional, 0.5)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(frictionless)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(rolling)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(clumps)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);

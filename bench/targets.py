@@ -48,12 +48,13 @@ def main():
         if "effect/plus_rolling" in ns:
             r = ns["effect/plus_rolling"] / base - 1
             add(1, "rolling resistance, added cost [%]", 100 * r, "<= 10", r <= 0.10, "step.csv effect/plus_rolling")
-        if "effect/friction_off" in ns:
-            r = ns["effect/friction_off"] / base
-            add(1, "frictionless / frictional", r, "< 1", r < 1, "step.csv effect/friction_off")
         if "effect/plus_energy" in ns:
             r = ns["effect/plus_energy"] / base - 1
             add(4, "energy bookkeeping, added cost [%]", 100 * r, "<= 20", r <= 0.20, "step.csv effect/plus_energy")
+    # On the held packing (bench_step.cpp, held_packing): under compression the two differ in their rebuilds.
+    if "held/frictionless" in ns and "held/frictional" in ns:
+        r = ns["held/frictionless"] / ns["held/frictional"]
+        add(1, "frictionless / frictional, held packing", r, "< 1", r < 1, "step.csv held/*")
     if "clumps/5792" in ns and "frictional/5792" in ns:
         per_disk = ns["clumps/5792"] / float(step["clumps/5792"]["disks_per_body"])
         r = per_disk / ns["frictional/5792"]
