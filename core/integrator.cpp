@@ -200,14 +200,18 @@ struct ClumpLeapfrog {
             for (std::uint32_t m = first[k]; m < first[k + 1]; ++m) {
                 const std::uint32_t row = member_row[m];
                 const Vec2 arm = rotate(member_offset[m], r.x, r.y);
+                // The displacement from the member's locals, not read back from
+                // kin: GCC stores x, y, vx, vy in one 32-byte write, and loads of
+                // x and y just after it wait for the store (a fifth of the stage).
+                const double x = p.x + arm.x, y = p.y + arm.y;
                 DiskKin& d = kin[row];
-                d.x = p.x + arm.x;
-                d.y = p.y + arm.y;
+                d.x = x;
+                d.y = y;
                 d.vx = v.x - w * arm.y;
                 d.vy = v.y + w * arm.x;
                 d.w = w;
                 member_angle[row] = turn;
-                const double ex = d.x - ref[row].x, ey = d.y - ref[row].y, e2 = ex * ex + ey * ey;
+                const double ex = x - ref[row].x, ey = y - ref[row].y, e2 = ex * ex + ey * ey;
                 max_d2 = std::max(max_d2, e2);
                 poison += 0.0 * (e2 + w);
             }
