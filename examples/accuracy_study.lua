@@ -10,9 +10,11 @@
 --   rate       inertial number (rates=, reference the smallest)      seeds: rate_seeds
 --   dt_safety  time step safety factor (dt_safeties=, reference the smallest)
 --   damping    local damping during shear (dampings=; "0+v" = none, with viscous normal
---              damping `viscous` of critical throughout), reference the study's 0.7;
---              generation and consolidation keep 0.7 (without local damping the
---              consolidation's servos do not settle to their 0.5% in 2e6 steps)
+--              damping `viscous` of critical during shear), reference the study's 0.7;
+--              generation and consolidation keep 0.7 and no viscous damping, so every
+--              value shears the same sample (without local damping the consolidation's
+--              servos do not settle to their 0.5% in 2e6 steps, and with viscous damping
+--              on top of it the clumps' did not either: 1.1% after 2e6 steps)
 --   skin       neighbour-list skin over the mean radius (skins=), reference 0.2
 --   kr         rolling stiffness, disks only: 500 N m per body, or 0 = k_s R_r^2 per contact
 --   size       grains (sizes= for the biaxial test, shear_sizes= for simple shear), reference the largest
@@ -85,7 +87,7 @@ for _, test in ipairs(tests) do
                 end
                 if has(knobs, "damping") then
                     for _, d in ipairs(list(p.dampings)) do
-                        local changes = d == "0+v" and {shear_damping = 0, viscous = p.viscous}
+                        local changes = d == "0+v" and {shear_damping = 0, shear_viscous = p.viscous}
                                         or {shear_damping = tonumber(d) ~= 0.7 and tonumber(d) or nil}
                         add(test, family, seed, "damping", d, changes)
                     end

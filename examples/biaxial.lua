@@ -34,6 +34,7 @@ local p = grainlab.params{
     damping = 0.7,             -- local damping (PFC's legacy value)
     shear_damping = -1,        -- local damping from the start of shear on (< 0: damping throughout)
     viscous = 0,               -- viscous normal damping of the grains' contacts, fraction of critical
+    shear_viscous = -1,        -- viscous normal damping from the start of shear on (< 0: viscous throughout)
     dt_safety = 0.8,           -- time step = dt_safety x the critical step bound
     skin = -1,                 -- neighbour-list skin [m] (< 0: 0.2 x mean radius)
     seed = 1,
@@ -106,6 +107,7 @@ print(string.format("after consolidation: porosity %.4f, coordination %.2f, cont
                     consolidated.porosity, scene:coordination(), scene:stress(g.area)))
 
 if p.shear_damping >= 0 then scene:set{local_damping = p.shear_damping} end
+if p.shear_viscous >= 0 then grain:set{damping_ratio = p.shear_viscous} end
 local shear_steps = math.floor(p.final_strain / (p.inertial_number / (diameter * math.sqrt(density / p.confining))) /
                                scene:dt())
 phase = "shear"
@@ -128,7 +130,8 @@ print(string.format("shear: %d steps, strain rate %.4g 1/s, inertial number %.3g
 local attributes = {family = p.family, grains = p.count, inertial_number = p.inertial_number,
                     strain_rate = rate, confining = p.confining, local_damping = p.damping,
                     shear_local_damping = p.shear_damping >= 0 and p.shear_damping or p.damping,
-                    viscous_damping = p.viscous, dt_safety = p.dt_safety, skin = p.skin, kr = p.kr, mu_r = mu_r,
+                    viscous_damping = p.viscous,
+                    shear_viscous_damping = p.shear_viscous >= 0 and p.shear_viscous or p.viscous, dt_safety = p.dt_safety, skin = p.skin, kr = p.kr, mu_r = mu_r,
                     delta = p.delta, shear_steps = shear_steps_done, seed = p.seed, recipe = p.recipe,
                     porosity_target = p.porosity, consolidation_friction_factor = friction_factor or 1,
                     porosity_generation = generated.porosity, porosity_shear_start = rows[1].porosity,

@@ -35,6 +35,7 @@ local p = grainlab.params{
     damping = 0.7,             -- local damping (PFC's legacy value)
     shear_damping = -1,        -- local damping from the start of shear on (< 0: damping throughout)
     viscous = 0,               -- viscous normal damping of the grains' contacts, fraction of critical
+    shear_viscous = -1,        -- viscous normal damping from the start of shear on (< 0: viscous throughout)
     dt_safety = 0.8,           -- time step = dt_safety x the critical step bound
     skin = -1,                 -- neighbour-list skin [m] (< 0: 0.2 x mean radius)
     seed = 1,
@@ -103,6 +104,7 @@ print(string.format("after consolidation (%s, frictionless walls): porosity %.4f
                     consolidated.level_steps))
 
 if p.shear_damping >= 0 then scene:set{local_damping = p.shear_damping} end
+if p.shear_viscous >= 0 then grain:set{damping_ratio = p.shear_viscous} end
 local run = simple_shear.start{scene = scene, walls = walls, lateral = lateral, vertical = vertical,
                                cell = consolidated.cell, sigma_v = p.sigma_v, inertial_number = p.inertial_number, diameter = diameter,
                                density = density, ramp_gamma = p.ramp}
@@ -126,7 +128,8 @@ local attributes = {family = p.family, grains = p.count, inertial_number = p.ine
                     inertial_number_median = achieved[(#achieved + 1) // 2], omega = run.omega,
                     sigma_v = p.sigma_v, sigma_h = p.sigma_h, local_damping = p.damping,
                     shear_local_damping = p.shear_damping >= 0 and p.shear_damping or p.damping,
-                    viscous_damping = p.viscous, dt_safety = p.dt_safety, skin = p.skin, kr = p.kr, mu_r = mu_r,
+                    viscous_damping = p.viscous,
+                    shear_viscous_damping = p.shear_viscous >= 0 and p.shear_viscous or p.viscous, dt_safety = p.dt_safety, skin = p.skin, kr = p.kr, mu_r = mu_r,
                     delta = p.delta, seed = p.seed, ramp_gamma = p.ramp, band = run.band,
                     vertical_max_speed = run.max_speed, shear_steps = sheared.steps,
                     sigma_v_max_deviation = sheared.max_deviation, sigma_v_held = sheared.held and 1 or 0,

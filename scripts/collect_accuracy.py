@@ -199,9 +199,10 @@ def main(argv):
                         for v, sv in s.items():
                             judged = [(abs(change(sv, ref, m)), change_error(sv, ref, m)) for m in JUDGED[example]]
                             worst, se = max(judged, key=lambda c: c[0]) if v != ref_v else (0.0, 0.0)
-                            # The shear's local damping keeps the sample bit for bit (it acts after the
-                            # consolidation): one seed is a paired comparison, not resolved by the seeds' scatter.
-                            if knob == "damping" and v != "0+v" and se != se:
+                            # The shear's damping (local, or none with viscous) keeps the sample bit for bit (it
+                            # acts after the consolidation): one seed is a paired comparison, not resolved by the
+                            # seeds' scatter.
+                            if knob == "damping" and se != se:
                                 se = 0.0
                             choices.setdefault((example, family, knob), []).append((v, sv["wall"][0], worst, se, v == ref_v))
                     if knob == "rate":

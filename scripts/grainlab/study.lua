@@ -53,9 +53,10 @@ end
 
 -- Folder name from the parameters: the example, then the keys in a fixed order.
 local key_order = {"family", "delta", "mu_r", "inertial_number", "count", "dt_safety", "damping", "shear_damping",
-                   "viscous", "skin", "kr", "seed"}
+                   "viscous", "shear_viscous", "skin", "kr", "seed"}
 local key_tag = {family = "", delta = "d", mu_r = "mur", inertial_number = "I", count = "n", dt_safety = "dts",
-                 damping = "ld", shear_damping = "sld", viscous = "vd", skin = "skin", kr = "kr", seed = "s"}
+                 damping = "ld", shear_damping = "sld", viscous = "vd", shear_viscous = "svd", skin = "skin", kr = "kr",
+                 seed = "s"}
 
 local function format_value(v)
     if type(v) == "number" then return string.format("%.6g", v) end
