@@ -32,6 +32,8 @@ local p = grainlab.params{
     porosity = 0.14,           -- the target: at generation (recipe "generation") or after consolidation
     recipe = "generation",     -- "generation" or "consolidation" (reduced friction while consolidating, biaxial.prepare)
     porosity_generation = 0.2, -- recipe "consolidation": the loose generation the consolidation starts from
+    friction_bracket = "0,1",  -- recipe "consolidation": the factors of the friction the search starts from
+                               -- (at full size the frictionless trial of clumps consolidates slowly: >1.1e6 steps)
     damping = 0.7,             -- local damping (PFC's legacy value)
     shear_damping = -1,        -- local damping from the start of shear on (< 0: damping throughout)
     viscous = 0,               -- viscous normal damping of the grains' contacts, fraction of critical
@@ -46,6 +48,10 @@ local p = grainlab.params{
 }
 if p.recipe ~= "generation" and p.recipe ~= "consolidation" then
     error("recipe must be 'generation' or 'consolidation', got '" .. p.recipe .. "'")
+end
+local bracket = {tonumber(p.friction_bracket:match("^([^,]+),")), tonumber(p.friction_bracket:match(",([^,]+)$"))}
+if not bracket[1] or not bracket[2] then
+    error("friction_bracket: give two factors 'low,high', got '" .. p.friction_bracket .. "'")
 end
 if p.family ~= "disks" and p.family ~= "clumps" then
     error("family must be 'disks' or 'clumps', got '" .. p.family .. "'")
@@ -82,6 +88,7 @@ else
     local wall_index = wall:id() + 1
     local prep = biaxial.prepare{scene = scene, walls = walls, material = grain, stress = {p.sigma_h, p.sigma_v},
                                  porosity = p.porosity, checkpoint = out .. "/generated.ckpt.h5",
+                                 friction = bracket,
                                  consolidate_with = function(c)
                                      return simple_shear.consolidate{scene = c.scene, walls = c.walls,
                                                                      sigma_v = p.sigma_v, sigma_h = p.sigma_h,
