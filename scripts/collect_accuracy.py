@@ -204,7 +204,8 @@ def main(argv):
                             # seeds' scatter.
                             if knob == "damping" and se != se:
                                 se = 0.0
-                            choices.setdefault((example, family, knob), []).append((v, sv["wall"][0], worst, se, v == ref_v))
+                            choices.setdefault((example, family, knob), []).append(
+                                (v, sv["wall"][0], worst, se, v == ref_v))
                     if knob == "rate":
                         md += ["", "Extrapolated to I -> 0 (linear in I through the two smallest rates, paired by "
                                "seed), and each rate's change from it:", ""]

@@ -27,8 +27,10 @@ local function want(cond, text) if not cond then error(text, 2) end print("ok: "
 local n0, recorded = h5.column(file, "porosity")[1], attribute("porosity_shear_start")
 want(math.abs(recorded - n0) < 1e-6 and math.abs(n0 - target) <= 0.002 and attribute("porosity_target") == target
      and attribute("recipe") == "consolidation",
-     string.format("porosity at the start of shear %.4f (recorded; the history's first row %.4f), target %.3f +- 0.002", recorded, n0, target))
-want(attribute("consolidation_converged") == 1, "consolidation converged, ended by " .. attribute("consolidation_ended_by"))
+     string.format("porosity at the start of shear %.4f (recorded; the history's first row %.4f), "
+                   .. "target %.3f +- 0.002", recorded, n0, target))
+want(attribute("consolidation_converged") == 1,
+     "consolidation converged, ended by " .. attribute("consolidation_ended_by"))
 local f = attribute("consolidation_friction_factor")
 want(f > 0 and f < 1, string.format("the grains' friction was reduced while consolidating: factor %.4f", f))
 want(attribute("sigma_v_held") == 1, string.format("sigma_v held within %.2f%%",
