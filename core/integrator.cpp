@@ -1,4 +1,5 @@
-// First: it includes the intrinsics header inside a warning suppression.
+// First: they include the intrinsics header inside a warning suppression.
+#include "core/clump_integrator_avx512.hpp"
 #include "core/integrator_avx512.hpp"
 
 #include "core/integrator.hpp"
@@ -156,8 +157,11 @@ struct DiskLeapfrog {
     }
 };
 
-template <unsigned I>
-struct ClumpLeapfrog {
+// Vectorised: the AVX-512 path takes the blocks of eight binary clumps it can
+// (core/clump_integrator_avx512.hpp), the one-clump loop the rest; both give
+// the same bits. Without it, the one-clump loop alone (for the tests).
+template <unsigned I, bool Vectorised>
+struct ClumpLeapfrogAs {
     static double run(const IntegratorArgs& a) {
         DiskStore& s = *a.disks;
         ClumpStore& c = *a.clumps;
@@ -177,7 +181,7 @@ struct ClumpLeapfrog {
         double* __restrict angle = c.angle.data();
         double max_d2 = 0.0, poison = 0.0;
         Sums sums;
-        for (std::size_t k = a.begin; k < a.end; ++k) {
+        auto one_clump = [&](std::size_t k) {
             // Gather: the members' forces, and their moments about the centroid.
             Vec2 p = pos[k], v = vel[k];
             double w = omega[k], turn = angle[k];
@@ -215,14 +219,39 @@ struct ClumpLeapfrog {
                 max_d2 = std::max(max_d2, e2);
                 poison += 0.0 * (e2 + w);
             }
+        };
+        std::size_t k = a.begin;
+#if defined(__AVX512F__)
+        if constexpr (Vectorised && (I & (kIFixity | kIApplied)) == 0) {
+            avx512::ClumpLanes lanes;
+            const avx512::ClumpStep step{a.gravity, a.local_damping, a.dt_velocity, a.dt};
+            while (k + 8 <= a.end) {
+                if (avx512::advance_binary_clumps<(I & kIDamping) != 0, (I & kIGravity) != 0, (I & kIEnergy) != 0>(
+                        s, c, k, step, lanes))
+                    k += 8;
+                else
+                    one_clump(k++);
+            }
+            max_d2 = std::max(max_d2, _mm512_reduce_max_pd(lanes.max_d2));
+            poison += _mm512_reduce_add_pd(lanes.poison);
+            sums.ke += _mm512_reduce_add_pd(lanes.ke);
+            sums.pe += _mm512_reduce_add_pd(lanes.pe);
+            sums.damp += _mm512_reduce_add_pd(lanes.damp);
         }
+#endif
+        for (; k < a.end; ++k) one_clump(k);
         book<I>(a, sums);
         return max_d2 + poison;
     }
 };
+template <unsigned I>
+using ClumpLeapfrog = ClumpLeapfrogAs<I, true>;
+template <unsigned I>
+using ClumpLeapfrogScalar = ClumpLeapfrogAs<I, false>;
 
 constexpr auto kDiskIntegrators = kernel_table<DiskLeapfrog, 5>();
 constexpr auto kClumpIntegrators = kernel_table<ClumpLeapfrog, 5>();
+constexpr auto kScalarClumpIntegrators = kernel_table<ClumpLeapfrogScalar, 5>();
 
 unsigned index_of(unsigned effects) {
     return (has(effects, kTrackEnergy) ? kIEnergy : 0u) | (has(effects, kLocalDamping) ? kIDamping : 0u) |
@@ -234,5 +263,6 @@ unsigned index_of(unsigned effects) {
 
 IntegrateFn disk_integrator(unsigned effects) { return kDiskIntegrators[index_of(effects)]; }
 IntegrateFn clump_integrator(unsigned effects) { return kClumpIntegrators[index_of(effects)]; }
+IntegrateFn scalar_clump_integrator(unsigned effects) { return kScalarClumpIntegrators[index_of(effects)]; }
 
 }  // namespace grainlab

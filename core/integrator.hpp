@@ -30,5 +30,8 @@ struct IntegratorArgs {
 using IntegrateFn = double (*)(const IntegratorArgs&);
 IntegrateFn disk_integrator(unsigned effects);
 IntegrateFn clump_integrator(unsigned effects);
+// The clump integrator without its AVX-512 blocks: the reference the blocks
+// are tested against (tests/core/test_clump_integrator.cpp).
+IntegrateFn scalar_clump_integrator(unsigned effects);
 
 }  // namespace grainlab

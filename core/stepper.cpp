@@ -44,7 +44,21 @@ constexpr std::uint64_t kSortEvery = 20;
 // Also restores the partition: free disks first, clump members after them.
 void Scene::sort_by_cell() {
     std::vector<std::uint32_t> order = broad_.spatial_order(disks_, skin_);
-    std::stable_partition(order.begin(), order.end(), [this](std::uint32_t r) { return disks_.clump[r] == kNoClump; });
+    const auto members = std::stable_partition(order.begin(), order.end(),
+                                               [this](std::uint32_t r) { return disks_.clump[r] == kNoClump; });
+    // Each clump's members in consecutive rows, in member order, where its
+    // first member falls in the spatial order: the clump integrator then
+    // reads and writes eight binary clumps as two 8-row blocks.
+    std::vector<std::uint32_t> grouped;
+    grouped.reserve(std::size_t(order.end() - members));
+    std::vector<bool> placed(clumps_.size(), false);
+    for (auto it = members; it != order.end(); ++it) {
+        const std::uint32_t c = disks_.clump[*it];
+        if (placed[c]) continue;
+        placed[c] = true;
+        for (std::uint32_t m = clumps_.first[c]; m < clumps_.first[c + 1]; ++m) grouped.push_back(clumps_.member_row[m]);
+    }
+    std::copy(grouped.begin(), grouped.end(), members);
     permute_rows(order);
     free_disks_ = free_disks();
     partitioned_ = true;

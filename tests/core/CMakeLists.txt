@@ -8,6 +8,7 @@ include(GoogleTest)
 add_executable(test_core
   scenes.cpp
   test_broad_phase.cpp
+  test_clump_integrator.cpp
   test_clumps.cpp
   test_collision.cpp
   test_contact_avx512.cpp

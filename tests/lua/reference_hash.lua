@@ -6,7 +6,7 @@
 -- compiler contract a*b+c, baseline x86-64 (the sanitizer build) does not.
 -- tests/lua/CMakeLists.txt detects the class and passes it as fp=.
 local p = grainlab.params{fp = "fma", record = false}
-local references = {fma = "8f7d678a97203bcd", plain = "09dd3ed4697f5b84"}
+local references = {fma = "b1229e9bb6536715", plain = "680fde158e3ce998"}
 local reference = references[p.fp] or error("fp must be fma or plain, got " .. p.fp)
 local scene = grainlab.scene{gravity = {0, -9.81}, local_damping = 0.7}
 scene:material{friction = 0.5, rolling_friction = 0.1}
