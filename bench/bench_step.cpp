@@ -71,6 +71,8 @@ void report(benchmark::State& state, const grainlab::Scene& s, std::uint64_t ste
     state.counters["cross_pair_share"] = double(split.cross) / double(std::max<std::size_t>(1, split.cross + split.own));
     state.counters["bytes_per_disk"] = double(grainlab::memory_use(s).total()) / double(s.disks().size());
     state.counters["steps_per_rebuild"] = double(steps) / double(std::max<std::uint64_t>(1, t1.rebuilds - t0.rebuilds));
+    // The governor may run a step on fewer threads than set (core/thread_governor.hpp).
+    state.counters["mean_threads"] = double(t1.threads - t0.threads) / double(std::max<std::uint64_t>(1, steps));
 }
 
 // The timed loop every case shares: batches of 100 steps, then the counters.
@@ -149,6 +151,16 @@ void held(benchmark::State& state, double friction) {
     time_steps(state, s);
 }
 
+// The automatic step's bound (core/time_step.cpp), computed at every pair-list
+// rebuild: its cost per disk, on the frictional packing's pair list.
+void step_bound(benchmark::State& state) {
+    grainlab::Scene s = *packing(static_cast<std::size_t>(state.range(0)), Law::frictional).scene;
+    s.step(1);
+    for (auto _ : state) benchmark::DoNotOptimize(s.step_bound());
+    state.counters["ns_per_disk"] = benchmark::Counter(double(state.iterations()) * double(s.disks().size()) * 1e-9,
+                                                       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 void frictionless(benchmark::State& state) { run(state, Law::frictionless); }
 void frictional(benchmark::State& state) { run(state, Law::frictional); }
 void rolling(benchmark::State& state) { run(state, Law::rolling); }
@@ -164,6 +176,7 @@ BENCHMARK_CAPTURE(effect, plus_energy, Effect::energy)->Unit(benchmark::kMillise
 BENCHMARK_CAPTURE(effect, plus_gravity, Effect::gravity)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_CAPTURE(held, frictionless, 0.0)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_CAPTURE(held, frictional, 0.5)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(step_bound)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(frictionless)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(rolling)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(clumps)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);

@@ -22,18 +22,25 @@ void add_outer(Block& m, double k, const Vec3& u, const Vec3& v) {
     for (int p = 0; p < 3; ++p)
         for (int q = 0; q < 3; ++q) m[3 * p + q] += k * u[p] * v[q];
 }
+// The upper triangle of k u u^T (all that largest_eigenvalue reads).
+void add_square(Block& m, double k, const Vec3& u) {
+    for (int p = 0; p < 3; ++p)
+        for (int q = p; q < 3; ++q) m[3 * p + q] += k * u[p] * u[q];
+}
+double dot3(const Vec3& u, const Vec3& v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; }
 
-// Largest eigenvalue of a symmetric 3x3 matrix, closed form (the
-// trigonometric solution of the characteristic cubic).
+// Largest eigenvalue of a symmetric 3x3 matrix (its upper triangle), closed
+// form (the trigonometric solution of the characteristic cubic).
 double largest_eigenvalue(const Block& a) {
     const double p1 = a[1] * a[1] + a[2] * a[2] + a[5] * a[5];
     const double q = (a[0] + a[4] + a[8]) / 3.0;
     const double d0 = a[0] - q, d1 = a[4] - q, d2 = a[8] - q;
     const double p2 = d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * p1;
     if (!(p2 > 0.0)) return q;   // a multiple of the identity (or zero)
-    const double p = std::sqrt(p2 / 6.0);
+    const double p = std::sqrt(p2 / 6.0), inv_p = 1.0 / p;
     // det((A - qI) / p) / 2, clamped against round-off.
-    const double b0 = d0 / p, b1 = d1 / p, b2 = d2 / p, x = a[1] / p, y = a[2] / p, z = a[5] / p;
+    const double b0 = d0 * inv_p, b1 = d1 * inv_p, b2 = d2 * inv_p, x = a[1] * inv_p, y = a[2] * inv_p,
+                 z = a[5] * inv_p;
     const double r = 0.5 * (b0 * (b1 * b2 - z * z) - x * (x * b2 - z * y) + y * (x * z - b1 * y));
     const double phi = std::acos(std::clamp(r, -1.0, 1.0)) / 3.0;
     return q + 2.0 * p * std::cos(phi);
@@ -43,9 +50,33 @@ double largest_eigenvalue(const Block& a) {
 double spectral_norm(const Block& b) {
     Block g{};
     for (int p = 0; p < 3; ++p)
-        for (int q = 0; q < 3; ++q)
+        for (int q = p; q < 3; ++q)
             for (int k = 0; k < 3; ++k) g[3 * p + q] += b[3 * k + p] * b[3 * k + q];
     return std::sqrt(std::max(largest_eigenvalue(g), 0.0));
+}
+
+// The spectral norm of one contact's coupling block B = sum_t k_t u_t v_t^T
+// (one to three directions: normal, shear, rolling). One direction: |k| |u|
+// |v|. Two: B = U K V^T, and the nonzero eigenvalues of B^T B are those of
+// the 2x2 product (K U^T U K)(V^T V), from its trace and discriminant, with
+// no cubic to solve. The discriminant is enlarged by 32 eps tr^2, more than
+// its round-off, so the root stays an upper bound (looser by < 1e-7).
+// Three: the block itself.
+double coupling_norm(int terms, const double* k, const Vec3* u, const Vec3* v) {
+    if (terms == 1) return std::fabs(k[0]) * std::sqrt(dot3(u[0], u[0]) * dot3(v[0], v[0]));
+    if (terms == 2) {
+        const double a00 = k[0] * k[0] * dot3(u[0], u[0]), a01 = k[0] * k[1] * dot3(u[0], u[1]),
+                     a11 = k[1] * k[1] * dot3(u[1], u[1]);
+        const double g00 = dot3(v[0], v[0]), g01 = dot3(v[0], v[1]), g11 = dot3(v[1], v[1]);
+        const double p00 = a00 * g00 + a01 * g01, p01 = a00 * g01 + a01 * g11;
+        const double p10 = a01 * g00 + a11 * g01, p11 = a01 * g01 + a11 * g11;
+        const double tr = p00 + p11, disc = (p00 - p11) * (p00 - p11) + 4.0 * p01 * p10;
+        const double lambda = 0.5 * (tr + std::sqrt(std::max(disc, 0.0) + 32.0 * 2.3e-16 * tr * tr));
+        return std::sqrt(std::max(lambda, 0.0));
+    }
+    Block b{};
+    for (int t = 0; t < terms; ++t) add_outer(b, k[t], u[t], v[t]);
+    return spectral_norm(b);
 }
 
 // The mass-normalised matrix of a contact network (stiffness, or dashpots) as
@@ -72,14 +103,19 @@ public:
     // One direction's rows, u on body a and v on body b (b < 0: a wall, which
     // has no rows), with stiffness (or dashpot) k.
     void add(double k, long a, const Vec3& u, long b, const Vec3& v) {
-        add_outer(diag_[a], k, u, u);
+        add_square(diag_[a], k, u);
         if (b < 0) return;
-        add_outer(diag_[b], k, v, v);
-        Block& c = coupling(a, b);
-        add_outer(c, k, u, v);
+        add_square(diag_[b], k, v);
+        if (terms_ == 0) a_ = a, b_ = b;
+        k_[terms_] = k, u_[terms_] = u, v_[terms_] = v;
+        ++terms_;
     }
-    // Ends the contact begun by the add() calls since the last end_contact().
-    void end_contact() { open_ = false; }
+    // Ends the contact begun by the add() calls since the last end_contact():
+    // its coupling block enters by its norm alone.
+    void end_contact() {
+        if (terms_ > 0) couplings_.push_back({std::size_t(a_), std::size_t(b_), coupling_norm(terms_, k_, u_, v_)});
+        terms_ = 0;
+    }
 
     // An upper bound on the largest eigenvalue, and the body where it is reached.
     std::pair<double, std::size_t> bound(int iterations = 8) const {
@@ -87,13 +123,11 @@ public:
         if (n == 0) return {0.0, 0};
         std::vector<double> own(n), w(n, 1.0), next(n);
         for (std::size_t i = 0; i < n; ++i) own[i] = std::max(largest_eigenvalue(diag_[i]), 0.0);
-        std::vector<double> norms(couplings_.size());
-        for (std::size_t c = 0; c < couplings_.size(); ++c) norms[c] = spectral_norm(couplings_[c].block);
         auto apply = [&](const std::vector<double>& x, std::vector<double>& y) {
             for (std::size_t i = 0; i < n; ++i) y[i] = own[i] * x[i];
-            for (std::size_t c = 0; c < couplings_.size(); ++c) {
-                y[couplings_[c].a] += norms[c] * x[couplings_[c].b];
-                y[couplings_[c].b] += norms[c] * x[couplings_[c].a];
+            for (const Coupling& c : couplings_) {
+                y[c.a] += c.norm * x[c.b];
+                y[c.b] += c.norm * x[c.a];
             }
         };
         for (int it = 0; it < iterations; ++it) {
@@ -115,18 +149,15 @@ public:
 private:
     struct Coupling {
         std::size_t a, b;
-        Block block;
+        double norm;   // of the contact's coupling block
     };
-    Block& coupling(long a, long b) {
-        if (!open_) {
-            couplings_.push_back({std::size_t(a), std::size_t(b), Block{}});
-            open_ = true;
-        }
-        return couplings_.back().block;
-    }
-    std::vector<Block> diag_;
+    std::vector<Block> diag_;   // upper triangles
     std::vector<Coupling> couplings_;
-    bool open_ = false;
+    // The open contact's directions.
+    int terms_ = 0;
+    long a_ = 0, b_ = 0;
+    double k_[3] = {};
+    Vec3 u_[3] = {}, v_[3] = {};
 };
 
 // One end of a contact as the rigid body that carries it: its index among
