@@ -87,7 +87,15 @@ constexpr std::uint64_t cursor_word(std::uint64_t round, unsigned next, unsigned
 // first, until none is left. The job read before an exchange belongs to the
 // round that exchange confirms: a round's job is replaced only after all its
 // tasks finished, when no cursor of that round has a task left to take.
+//
+// Another thread's block it takes from only once that block's cursor has
+// stood still for twice the time its own tasks took on average (at once if it
+// had none): the owner is then descheduled or late, not busy with a task.
+// Taking from a working owner, to even out a small imbalance, moved that
+// part's bodies and pairs to the other core and back every step: 2 threads
+// ran 5792 disks at 11.0-11.4 ns per particle-step with it, 9.55 without.
 void ThreadTeam::take_tasks(unsigned index) {
+    using Clock = std::chrono::steady_clock;
     const std::uint64_t round = published_.load(std::memory_order_seq_cst);
     const unsigned per_phase = per_phase_.load(std::memory_order_seq_cst);
     const unsigned phases = std::min(phases_.load(std::memory_order_seq_cst), kMaxPhases);
@@ -95,13 +103,40 @@ void ThreadTeam::take_tasks(unsigned index) {
     const TaskFn fn = fn_.load(std::memory_order_seq_cst);
     void* job = job_.load(std::memory_order_seq_cst);
     if (index >= blocks) return;
+    // The tasks this thread ran, added to finished_ once on the way out: one
+    // exchange on that shared line per thread and round, not one per task
+    // (between cores that do not share a cache, each costs ~0.1-0.2 us).
+    unsigned total = 0;
+    struct Count {
+        std::atomic<unsigned>& finished;
+        unsigned& total;
+        ~Count() {
+            if (total > 0) finished.fetch_add(total, std::memory_order_release);
+        }
+    } count{finished_, total};
     for (unsigned phase = 0; phase < phases; ++phase) {
+        Clock::duration patience{};
         for (unsigned j = 0; j < blocks; ++j) {
             std::atomic<std::uint64_t>& cursor = cursors_[phase * kMaxThreads + (index + j) % blocks].word;
+            const auto began = Clock::now();
+            unsigned ran = 0;
+            std::uint64_t seen = 0;
+            Clock::time_point seen_at{};
             for (std::uint64_t word = cursor.load(std::memory_order_seq_cst);;) {
                 if ((word >> 32) != (round & 0xffffffffu)) return;   // that round is over
                 const unsigned next = unsigned(word >> 16) & 0xffffu, end = unsigned(word) & 0xffffu;
                 if (next >= end) break;
+                if (j > 0 && patience > Clock::duration::zero()) {
+                    const auto now = Clock::now();
+                    if (word != seen) {
+                        seen = word, seen_at = now;   // the owner took a task: it is working
+                    }
+                    if (now - seen_at < patience) {
+                        pause_briefly();
+                        word = cursor.load(std::memory_order_seq_cst);
+                        continue;
+                    }
+                }
                 if (!cursor.compare_exchange_weak(word, word + (1u << 16), std::memory_order_seq_cst)) continue;
                 try {
                     fn(job, phase * per_phase + next);
@@ -109,9 +144,10 @@ void ThreadTeam::take_tasks(unsigned index) {
                     std::lock_guard<std::mutex> lock(error_mutex_);
                     if (!error_) error_ = std::current_exception();
                 }
-                finished_.fetch_add(1, std::memory_order_release);
+                ++ran, ++total;
                 word = cursor.load(std::memory_order_seq_cst);
             }
+            if (j == 0 && ran > 0) patience = 8 * (Clock::now() - began) / ran;
         }
     }
 }
