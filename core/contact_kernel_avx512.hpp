@@ -87,6 +87,9 @@ void linear_disk_contacts(const DiskContactArgs& a) {
     constexpr bool kEnergy = has(E, kTrackEnergy);
     EnergyLanes energy;
     double* dashpot = a.pairs->dashpot.data();
+    // The pairs' dashpot coefficients where Scene::bound_groups cached them.
+    const double* dashpot_c =
+        a.pairs->dashpot_coefficient.size() == a.pairs->size() ? a.pairs->dashpot_coefficient.data() : nullptr;
     const DiskKin* kin = a.kin;
     Load* load = a.load;
     const DiskPair* pairs = a.pairs->pairs.data();
@@ -179,9 +182,14 @@ void linear_disk_contacts(const DiskContactArgs& a) {
                                                     _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(half, fe), fe),
                                                                   coefficient(kInvKn)));
             if constexpr (kVisc) {
-                const __m512d m_eff = _mm512_div_pd(_mm512_mul_pd(A[6], B[6]), _mm512_add_pd(A[6], B[6]));
-                const __m512d z2 = _mm512_add_pd(coefficient(kDamping), coefficient(kDamping));
-                const __m512d c = _mm512_mul_pd(z2, _mm512_sqrt_pd(_mm512_mul_pd(m_eff, kn)));
+                __m512d c;
+                if (dashpot_c) {
+                    c = _mm512_maskz_loadu_pd(live, dashpot_c + k);
+                } else {
+                    const __m512d m_eff = _mm512_div_pd(_mm512_mul_pd(A[6], B[6]), _mm512_add_pd(A[6], B[6]));
+                    const __m512d z2 = _mm512_add_pd(coefficient(kDamping), coefficient(kDamping));
+                    c = _mm512_mul_pd(z2, _mm512_sqrt_pd(_mm512_mul_pd(m_eff, kn)));
+                }
                 const __m512d vn = _mm512_fmadd_pd(vx, nx, _mm512_mul_pd(vy, ny));
                 neg_fn = _mm512_fnmsub_pd(c, vn, fe);   // -(c vn + fe)
                 if constexpr (kEnergy) {

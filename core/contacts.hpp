@@ -35,6 +35,12 @@ struct PairSet {
     // did not touch: what the measurements read (Scene::for_each_contact), so
     // that no one re-derives the law. Not contact history: the law never reads it.
     std::vector<double> normal;
+    // Not state: the linear law's dashpot coefficient c = 2 z sqrt(m_eff k_n)
+    // per pair, which no step changes, filled in by Scene::bound_groups when
+    // the linear model has dashpots (empty otherwise) and read by its AVX-512
+    // kernel. Computed there every step, its division and square root kept the
+    // divider busy for a fifth of the contact stage.
+    std::vector<double> dashpot_coefficient;
     std::size_t size() const { return pairs.size(); }
     // The array of a history slot a model declares (core/contact_model.hpp).
     const std::vector<double>& history(History h) const { return h == History::kShear ? shear : rolling; }

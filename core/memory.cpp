@@ -24,7 +24,7 @@ std::size_t bytes(const V&... v) {
 
 template <typename Pair>
 std::size_t pair_bytes(const PairSet<Pair>& p) {
-    return bytes(p.pairs, p.shear, p.dashpot, p.rolling, p.normal);
+    return bytes(p.pairs, p.shear, p.dashpot, p.rolling, p.normal, p.dashpot_coefficient);
 }
 
 }  // namespace

@@ -434,6 +434,7 @@ void Scene::scale_radii(double factor) {
 }
 
 void Scene::refresh_mass_properties() {
+    grouped_ = false;   // the pairs' cached dashpots (bound_groups) follow the masses
     for (std::size_t c = 0; c < clumps_.size(); ++c) {
         const ClumpTemplate& t = templates_[clumps_.tmpl[c]];
         const double density = materials_.materials[disks_.kin[clumps_.member_row[clumps_.first[c]]].mat].density;

@@ -258,6 +258,7 @@ private:
     void check_domain();
     void begin_energy_tracking();
     void bound_groups();
+    void cache_dashpot_coefficients();   // (bound_groups)
     using PartEnergies = std::array<EnergyStep, kParts>;
     double contact_stage(PartEnergies& e, DiskContactFn disk, DiskContactFn cross, WallContactFn on_walls,
                          IntegrateFn loose);

@@ -240,7 +240,27 @@ void Scene::bound_groups() {
         deferred_to_[start[pair_order_.part(j)]++] = {j, slot};
     });
     for (auto& loads : wall_loads_) loads.resize(walls_.size());
+    cache_dashpot_coefficients();
     grouped_ = true;
+}
+
+void Scene::cache_dashpot_coefficients() {
+    std::vector<double>& c = disk_pairs_.dashpot_coefficient;
+    c.clear();
+#if defined(__AVX512F__)
+    // The linear model's own dashpot, through its stiffness entry (the law in
+    // one place); m_eff as the kernels' geometry (core/contact_geometry.hpp).
+    const ContactModel& model = materials_.model();
+    if (model.name != std::string("linear") || !has(effects(), kViscous)) return;
+    c.resize(disk_pairs_.size());
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const DiskKin& A = disks_.kin[disk_pairs_.pairs[k].i];
+        const DiskKin& B = disks_.kin[disk_pairs_.pairs[k].j];
+        ContactGeometry g{};
+        g.m_eff = A.m * B.m / (A.m + B.m);
+        c[k] = pair_stiffness(model, materials_.pair(A.mat, B.mat), g).dashpot;
+    }
+#endif
 }
 
 namespace {

@@ -6,8 +6,8 @@
 // every variant of the effects, one material and
 // several (gathered coefficients, a pair without a shear spring, explicit and
 // derived rolling stiffness), touching, apart, coincident and grazing pairs,
-// list lengths that leave a partial last block of eight, and a list out of
-// first-body order.
+// list lengths that leave a partial last block of eight, a list out of
+// first-body order, and the pairs' dashpot coefficients cached.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -167,6 +167,16 @@ TEST(ContactAvx512, EightPairsAtATimeGiveTheOnePairKernelsBits) {
     for (unsigned materials : {1u, 3u})
         for (unsigned seed : {1u, 2u, 3u}) {
             const Bed bed = make_bed(materials, seed, seed == 3);
+            // The same bed with the dashpot coefficients cached per pair, as
+            // Scene::bound_groups does for the linear model (the wide kernel reads them).
+            Bed cached = bed;
+            for (const DiskPair& p : bed.pairs.pairs) {
+                const DiskKin &A = bed.kin[p.i], &B = bed.kin[p.j];
+                ContactGeometry g{};
+                g.m_eff = A.m * B.m / (A.m + B.m);
+                cached.pairs.dashpot_coefficient.push_back(
+                    pair_stiffness(linear, bed.coeff[A.mat * bed.materials + B.mat], g).dashpot);
+            }
             const std::size_t n = bed.pairs.size();
             ASSERT_GT(n, 250u);
             int touching = 0;
@@ -175,6 +185,7 @@ TEST(ContactAvx512, EightPairsAtATimeGiveTheOnePairKernelsBits) {
                     for (bool cross : {false, true}) {
                         const Result wide = run(linear.disk_kernel(effects, cross), bed, lo, hi, cross);
                         const Result one = run(linear_one_pair_disk_kernel(effects, cross), bed, lo, hi, cross);
+                        const Result wide_cached = run(linear.disk_kernel(effects, cross), cached, lo, hi, cross);
                         const std::string what = "effects " + std::to_string(effects) + (cross ? " cross" : "") +
                                                  ", " + std::to_string(materials) + " materials, pairs [" +
                                                  std::to_string(lo) + ", " + std::to_string(hi) + ")";
@@ -183,6 +194,9 @@ TEST(ContactAvx512, EightPairsAtATimeGiveTheOnePairKernelsBits) {
                         EXPECT_EQ(difference(wide.shear, one.shear), "") << "shear history, " << what;
                         EXPECT_EQ(difference(wide.rolling, one.rolling), "") << "rolling history, " << what;
                         EXPECT_EQ(difference(wide.normal, one.normal), "") << "normal forces, " << what;
+                        EXPECT_EQ(difference(wide_cached.load, one.load), "") << "loads, cached dashpots, " << what;
+                        EXPECT_EQ(difference(wide_cached.deferred, one.deferred), "")
+                            << "deferred loads, cached dashpots, " << what;
                         if (has(effects, kTrackEnergy)) {
                             EXPECT_EQ(difference(wide.dashpot, one.dashpot), "") << "dashpot history, " << what;
                             // Sums of a few hundred terms in another order: 1e-13 of the largest term's scale.
