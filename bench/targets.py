@@ -35,6 +35,7 @@ def main():
     results = sys.argv[1] if len(sys.argv) > 1 else "bench/results"
     cpu, step_rows = read(os.path.join(results, "step.csv"))
     _, sbs_rows = read(os.path.join(results, "side_by_side.csv"))
+    _, thread_rows = read(os.path.join(results, "threads.csv"))
     step = medians(step_rows)
     ns = {k: float(v["ns_per_particle_step"]) for k, v in step.items()}
     rows = []
@@ -62,6 +63,9 @@ def main():
     sbs = {(r["code"], r["model"], r["threads_or_ranks"]): float(r["best_ns_per_particle_step"]) for r in sbs_rows}
     ours = sbs.get(("grainlab", "viscous", "1"))
     lammps = sbs.get(("lammps", "hooke", "1"))
+    if ours:
+        add(1, "frictional disks, side-by-side packing, 1 thread [ns/particle-step]", ours, "<= 12", ours <= 12,
+            "side_by_side.csv grainlab viscous, best of 3")
     if ours and lammps:
         add(1, "LAMMPS gran/hooke/history / grainlab, 1 thread", lammps / ours, ">= 8", lammps / ours >= 8,
             "side_by_side.csv best of 3")
@@ -72,6 +76,13 @@ def main():
     if ours and sbs.get(("grainlab", "viscous", "2")):
         r = ours / sbs[("grainlab", "viscous", "2")]
         add(2, "2 threads speed-up, side-by-side case", r, ">= 1.8", r >= 1.8, "side_by_side.csv best of 3")
+    # Beside a busy process pinned to the second core (bench_threads.cpp), the team adapting its count.
+    busy = {k: float(v["ns_per_particle_step"]) for k, v in medians(thread_rows).items()}
+    for disks in ("5792", "100000"):
+        one, two = busy.get(f"busy/threads:1/disks:{disks}"), busy.get(f"busy/threads:2/disks:{disks}")
+        if one and two:
+            add(2, f"busy core: 2 threads / 1 thread, {disks} disks", two / one, "<= 1.1", two / one <= 1.1,
+                "threads.csv busy/*")
     if "frictional/1000000" in ns and "frictional/5792" in ns:
         r = ns["frictional/1000000"] / ns["frictional/5792"]
         add(5, "1M disks / 5792 disks per particle-step", r, "<= 1.3", r <= 1.3, "step.csv frictional")
@@ -86,7 +97,7 @@ def main():
         w.writerows(rows)
     for r in rows:
         print(f"  {r[0]}  {r[1]:<52} {r[2]:>8}  {r[3]:<7} {r[4]}")
-    print(f"wrote {out} (targets 2's busy-core rows: threads.csv; 3: whole_runs.csv before and after)")
+    print(f"wrote {out} (target 3: whole_runs.csv before and after)")
 
 
 if __name__ == "__main__":

@@ -138,7 +138,9 @@ void merge_state(PairSet<Pair>& old, std::vector<Pair>& fresh, const PairOrder& 
                 if (source[n] != npos) next[n] = (*values)[source[n]];
         values->swap(next);
     }
-    old.pairs.swap(fresh);
+    // A copy of exactly their size: swapping in `fresh` handed the list the
+    // broad phase's slack (its vector grows by doubling), up to 20 bytes a disk.
+    std::vector<Pair>(fresh.begin(), fresh.end()).swap(old.pairs);
 }
 
 inline DiskPair make_pair_sorted(std::uint32_t a, std::uint32_t b) { return a < b ? DiskPair{a, b} : DiskPair{b, a}; }
