@@ -14,10 +14,6 @@
 #include "core/integrator_avx512.hpp"   // first: the intrinsics inside its warning suppression
 
 #if defined(__AVX512F__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-
 #include <cstdint>
 
 #include "core/clumps.hpp"
@@ -233,5 +229,4 @@ bool advance_binary_clumps(DiskStore& s, ClumpStore& c, std::size_t k, const Clu
 }
 
 }  // namespace grainlab::avx512
-#pragma GCC diagnostic pop
 #endif
