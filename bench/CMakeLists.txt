@@ -15,3 +15,7 @@ target_link_libraries(bench_side_by_side PRIVATE grainlab_bench_scenes grainlab_
 # 1 and 2 threads, quiet and beside a busy core (helper `threads`).
 add_executable(bench_threads bench_threads.cpp)
 target_link_libraries(bench_threads PRIVATE grainlab_bench_scenes benchmark::benchmark grainlab_warnings)
+
+# The automatic step's bound alone.
+add_executable(bench_bound bench_bound.cpp)
+target_link_libraries(bench_bound PRIVATE grainlab_bench_scenes benchmark::benchmark grainlab_warnings)

@@ -151,16 +151,6 @@ void held(benchmark::State& state, double friction) {
     time_steps(state, s);
 }
 
-// The automatic step's bound (core/time_step.cpp), computed at every pair-list
-// rebuild: its cost per disk, on the frictional packing's pair list.
-void step_bound(benchmark::State& state) {
-    grainlab::Scene s = *packing(static_cast<std::size_t>(state.range(0)), Law::frictional).scene;
-    s.step(1);
-    for (auto _ : state) benchmark::DoNotOptimize(s.step_bound());
-    state.counters["ns_per_disk"] = benchmark::Counter(double(state.iterations()) * double(s.disks().size()) * 1e-9,
-                                                       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
-
 void frictionless(benchmark::State& state) { run(state, Law::frictionless); }
 void frictional(benchmark::State& state) { run(state, Law::frictional); }
 void rolling(benchmark::State& state) { run(state, Law::rolling); }
@@ -176,7 +166,6 @@ BENCHMARK_CAPTURE(effect, plus_energy, Effect::energy)->Unit(benchmark::kMillise
 BENCHMARK_CAPTURE(effect, plus_gravity, Effect::gravity)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_CAPTURE(held, frictionless, 0.0)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_CAPTURE(held, frictional, 0.5)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(step_bound)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(frictionless)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(rolling)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(clumps)->Arg(5792)->Unit(benchmark::kMillisecond)->MinTime(1.0);

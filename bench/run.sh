@@ -8,6 +8,8 @@
 #                                   1 and 2 threads, memory per disk
 #   bench/results/threads.csv       bench/bench_threads.cpp when built: 1 and 2 threads,
 #                                   quiet and beside a busy process pinned to one core
+#   bench/results/bound.csv         bench/bench_bound.cpp when built: the automatic step's bound
+#                                   alone, ns per disk (computed at every pair-list rebuild)
 #   bench/results/side_by_side.csv  bench/side_by_side.sh: grainlab, LAMMPS and LIGGGHTS on one
 #                                   packing, 1 and 2 threads/ranks (the established codes only
 #                                   if installed: apt-get install lammps liggghts)
@@ -47,6 +49,7 @@ gbench() {   # NAME BINARY [flags]
 gbench step build/bench/bench_step "$@"
 if [ $# -eq 0 ]; then
   if [ -x build/bench/bench_threads ]; then gbench threads build/bench/bench_threads; fi
+  if [ -x build/bench/bench_bound ]; then gbench bound build/bench/bench_bound; fi
   bench/side_by_side.sh
   bench/output_overhead.sh
   bench/whole_runs.sh
