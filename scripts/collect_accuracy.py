@@ -60,6 +60,9 @@ def summarise(rows, example, family, knob):
             continue
         s = {m: study_runs.mean_spread([metric(r, m) for r in runs]) for m in METRICS[example]}
         s["wall"] = study_runs.mean_spread([r["cpu"] for r in runs])
+        # Runs whose confining stress was not held (or consolidation not converged): their
+        # change is not the knob's effect.
+        s["not_held"] = [r["name"] for r in runs if not study_runs.held(r)]
         s["by_seed"] = {m: {r["seed"]: metric(r, m) for r in runs} for m in METRICS[example]}
         out[v] = s
     return out
@@ -180,23 +183,34 @@ def main(argv):
                     g = h5.require_group(f"{example}/{family}/{knob}")
                     g.attrs["reference"] = ref_v
                     md += [f"### {knob}: {FAMILY[family]} ({family}), reference {ref_v}", ""]
-                    head = "| value | seeds | CPU [s] | " + " | ".join(
+                    head = "| value | seeds | held | CPU [s] | " + " | ".join(
                         f"{m} | Δ{m}" for m in METRICS[example]) + " |"
-                    md += [head, "|---" * (3 + 2 * len(METRICS[example])) + "|"]
+                    md += [head, "|---" * (4 + 2 * len(METRICS[example])) + "|"]
                     for v, sv in s.items():
-                        cells = [v + (" (ref)" if v == ref_v else ""), str(sv["wall"][2]), f"{sv['wall'][0]:.0f}"]
+                        n = sv["wall"][2]
+                        cells = [v + (" (ref)" if v == ref_v else ""), str(n), f"{n - len(sv['not_held'])}/{n}",
+                                 f"{sv['wall'][0]:.0f}"]
                         for m in METRICS[example]:
                             mean, spread, n = sv[m]
                             cells += [f"{mean:.4g} ± {abs(spread / mean) * 100 if mean else math.nan:.1f}%",
                                       f"{change(sv, ref, m) * 100:+.1f}%"]
                         md.append("| " + " | ".join(cells) + " |")
                         gv = g.require_group(v)
+                        gv.attrs["not_held"] = len(sv["not_held"])
                         gv["wall"] = np.array(sv["wall"])
                         for m in METRICS[example]:
                             gv[m] = np.array(sv[m])
                             gv[m].attrs["change"] = change(sv, ref, m)
+                    failed = [name for sv in s.values() for name in sv["not_held"]]
+                    if failed:
+                        md += ["", f"**Not held ({len(failed)} run{'s' if len(failed) > 1 else ''}: the confining "
+                               "stress outside its tolerance in shear, or the consolidation not converged; their "
+                               "changes are not this knob's effect, and no recommendation rests on them):** "
+                               + ", ".join(failed)]
                     if knob != "rate":
                         for v, sv in s.items():
+                            if sv["not_held"] or ref["not_held"]:
+                                continue
                             judged = [(abs(change(sv, ref, m)), change_error(sv, ref, m)) for m in JUDGED[example]]
                             worst, se = max(judged, key=lambda c: c[0]) if v != ref_v else (0.0, 0.0)
                             # The shear's damping (local, or none with viscous) keeps the sample bit for bit (it

@@ -41,12 +41,7 @@ SHEAR_ROWS = [("stress_ratio_max", "peak tau/sigma_v", 1), ("noncoaxiality_5", "
                 ("cpu", "CPU time [s]", 1)]
 
 
-# Whether the conditions a run's results assume held (the attributes each example records):
-# (held flag, largest deviation, its tolerance, consolidation converged, achieved inertial number).
-CONDITIONS = {"biaxial": ("shear_confining_held", "shear_sigma2_max_deviation", "shear_stress_tolerance",
-                          "consolidation_converged", "shear_inertial_number_median"),
-              "simple_shear": ("sigma_v_held", "sigma_v_max_deviation", "sigma_v_tolerance",
-                               "consolidation_converged", "inertial_number_median")}
+CONDITIONS = study_runs.CONDITIONS
 
 
 def conditions(rows, example, deltas, h5):

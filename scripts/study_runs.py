@@ -38,6 +38,22 @@ def read_experiments(out):
     return rows
 
 
+# Whether the conditions a run's results assume held (the attributes each example records):
+# (held flag, largest deviation, its tolerance, consolidation converged, achieved inertial number).
+CONDITIONS = {"biaxial": ("shear_confining_held", "shear_sigma2_max_deviation", "shear_stress_tolerance",
+                          "consolidation_converged", "shear_inertial_number_median"),
+              "simple_shear": ("sigma_v_held", "sigma_v_max_deviation", "sigma_v_tolerance",
+                               "consolidation_converged", "inertial_number_median")}
+
+
+def held(row):
+    """A done run held the confining stress within its tolerance through the shear and its
+    consolidation converged (CONDITIONS)."""
+    held_key, _, _, conv_key, _ = CONDITIONS[row["example"]]
+    flag = lambda key: str(row["attrs"].get(key)) in ("1", "1.0", "True", "true")
+    return flag(held_key) and flag(conv_key)
+
+
 def history(row, columns):
     """Columns of a done run's history table, as arrays."""
     with h5py.File(os.path.join(row["dir"], "history.h5"), "r") as h:

@@ -8,7 +8,8 @@
 --   2. the I -> 0 extrapolation of q_max: linear in I through the two rates,
 --      q(0) = q(I1) - (q(I2) - q(I1)) I1 / (I2 - I1) with the paired means;
 -- and that accuracy.md has the rate's and the other knobs' recommendation
--- tables, no NaN in them, and the error-against-cost figure.
+-- tables, no NaN in them, a column of the runs that held their conditions
+-- (and the list of those that did not), and the error-against-cost figure.
 --   grainlab accuracy_small.lua exe=GRAINLAB examples=EXAMPLES_DIR out=DIR
 local p = grainlab.params{exe = "", examples = "", out = "accuracy-small"}
 if p.exe == "" or p.examples == "" then error("give exe= and examples=") end
@@ -64,6 +65,10 @@ want(rate_table and rate_table:match("| biaxial | RL |") and not rate_table:lowe
      "accuracy.md: the recommended inertial number for 1/3/10%, no NaN")
 want(knob_table and knob_table:match("| biaxial | RL | skin |") and not knob_table:lower():match("nan"),
      "accuracy.md: the cheapest skin within 1/3/10%, no NaN")
+-- Whether each value's runs held their conditions, in the table and in the h5.
+local not_held = attribute("/biaxial/disks/skin/0.5", "not_held")
+want(md:match("| value | seeds | held | CPU %[s%] |") and (not_held == 0 or md:match("%*%*Not held")),
+     string.format("accuracy.md and .h5: the runs that held their conditions (skin 0.5: %d not held)", not_held))
 local png = assert(io.open(p.out .. "/figures/error_vs_wall_biaxial.png", "rb"))
 local head, size = png:read(8), png:seek("end")
 png:close()
