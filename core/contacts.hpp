@@ -138,9 +138,12 @@ void merge_state(PairSet<Pair>& old, std::vector<Pair>& fresh, const PairOrder& 
                 if (source[n] != npos) next[n] = (*values)[source[n]];
         values->swap(next);
     }
-    // A copy of exactly their size: swapping in `fresh` handed the list the
-    // broad phase's slack (its vector grows by doubling), up to 20 bytes a disk.
-    std::vector<Pair>(fresh.begin(), fresh.end()).swap(old.pairs);
+    // The list as a copy of exactly its size, and `fresh` (refilled by the next
+    // build) takes the old list's vector: swapping `fresh` in kept the broad
+    // phase's doubling slack in one of the two, up to 20 bytes a disk.
+    std::vector<Pair> exact(fresh.begin(), fresh.end());
+    fresh.swap(old.pairs);
+    old.pairs.swap(exact);
 }
 
 inline DiskPair make_pair_sorted(std::uint32_t a, std::uint32_t b) { return a < b ? DiskPair{a, b} : DiskPair{b, a}; }
