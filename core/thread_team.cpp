@@ -103,17 +103,7 @@ void ThreadTeam::take_tasks(unsigned index) {
     const TaskFn fn = fn_.load(std::memory_order_seq_cst);
     void* job = job_.load(std::memory_order_seq_cst);
     if (index >= blocks) return;
-    // The tasks this thread ran, added to finished_ once on the way out: one
-    // exchange on that shared line per thread and round, not one per task
-    // (between cores that do not share a cache, each costs ~0.1-0.2 us).
-    unsigned total = 0;
-    struct Count {
-        std::atomic<unsigned>& finished;
-        unsigned& total;
-        ~Count() {
-            if (total > 0) finished.fetch_add(total, std::memory_order_release);
-        }
-    } count{finished_, total};
+    std::atomic<unsigned>& finished = finished_[index].tasks;
     for (unsigned phase = 0; phase < phases; ++phase) {
         Clock::duration patience{};
         for (unsigned j = 0; j < blocks; ++j) {
@@ -144,7 +134,8 @@ void ThreadTeam::take_tasks(unsigned index) {
                     std::lock_guard<std::mutex> lock(error_mutex_);
                     if (!error_) error_ = std::current_exception();
                 }
-                ++ran, ++total;
+                finished.store(finished.load(std::memory_order_relaxed) + 1, std::memory_order_release);
+                ++ran;
                 word = cursor.load(std::memory_order_seq_cst);
             }
             if (j == 0 && ran > 0) patience = 8 * (Clock::now() - began) / ran;
@@ -169,7 +160,7 @@ void ThreadTeam::run_tasks(TaskFn fn, void* job, unsigned tasks, unsigned phases
     per_phase_.store(per_phase, std::memory_order_seq_cst);
     phases_.store(phases, std::memory_order_seq_cst);
     blocks_.store(blocks, std::memory_order_seq_cst);
-    finished_.store(0, std::memory_order_relaxed);
+    for (unsigned b = 0; b < blocks; ++b) finished_[b].tasks.store(0, std::memory_order_relaxed);
     for (unsigned phase = 0; phase < kMaxPhases; ++phase)
         for (unsigned b = 0; b < blocks; ++b) {
             const unsigned begin = phase < phases ? b * per_phase / blocks : 0;
@@ -180,7 +171,11 @@ void ThreadTeam::run_tasks(TaskFn fn, void* job, unsigned tasks, unsigned phases
     published_.store(round_, std::memory_order_seq_cst);
     start_.post();
     take_tasks(0);
-    wait_until([&] { return finished_.load(std::memory_order_acquire) == tasks; });
+    wait_until([&] {
+        unsigned done = 0;
+        for (unsigned b = 0; b < blocks; ++b) done += finished_[b].tasks.load(std::memory_order_acquire);
+        return done == tasks;
+    });
     std::exception_ptr error;
     {
         std::lock_guard<std::mutex> lock(error_mutex_);

@@ -111,7 +111,15 @@ private:
     std::atomic<unsigned> per_phase_{0}, phases_{0}, blocks_{0};
     std::atomic<std::uint64_t> published_{0};   // the round whose job and cursors are out
     Cursor cursors_[kMaxPhases * kMaxThreads];  // [phase * kMaxThreads + block]
-    std::atomic<unsigned> finished_{0};
+    // Per thread, the tasks it finished this round, each on its own cache line:
+    // a thread counts on a line no other thread writes (one shared counter
+    // bumped per task by every thread moved that line between the cores at
+    // each task), and at once, so the caller never waits for a descheduled
+    // thread that has done its tasks. The caller sums them.
+    struct alignas(64) Finished {
+        std::atomic<unsigned> tasks{0};
+    };
+    Finished finished_[kMaxThreads];
     std::atomic<bool> quit_{false};
     std::atomic<unsigned> active_{1};
     std::uint64_t round_ = 0;   // the caller's

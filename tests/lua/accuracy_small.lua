@@ -26,7 +26,7 @@ if not pipe:close() then error("the accuracy study failed: " .. cmd .. "\n" .. o
 want(output:match("6 runs: 6 done, 0 running, 0 stopped"), "6 runs (2 rates + 1 more skin, 2 seeds) done")
 
 -- The runs' own results, by knob, value and seed.
-local result = {}
+local result, not_held_runs = {}, {}
 for line in io.lines(p.out .. "/experiments.tsv") do
     local f = {}
     for x in (line .. "\t"):gmatch("([^\t]*)\t") do f[#f + 1] = x end
@@ -34,6 +34,11 @@ for line in io.lines(p.out .. "/experiments.tsv") do
         local knob, value, seed, dir = f[4], f[5], tonumber(f[8]), f[9]
         result[knob .. " " .. value] = result[knob .. " " .. value] or {}
         result[knob .. " " .. value][seed] = h5.attribute(dir .. "/history.h5", "q_max")
+        -- Whether the run held its confining stress and converged (the 300-grain
+        -- sample may not, depending on the build's floating-point class).
+        local held = h5.attribute(dir .. "/history.h5", "shear_confining_held") == 1
+                     and h5.attribute(dir .. "/history.h5", "consolidation_converged") == 1
+        not_held_runs[knob .. " " .. value] = (not_held_runs[knob .. " " .. value] or 0) + (held and 0 or 1)
     end
 end
 local function paired_change(v, r)   -- mean of (v - r) over the mean of r, seeds 1 and 2
@@ -63,12 +68,21 @@ local rate_table = md:match("## Recommended inertial number.-\n\n.-\n\n(.-)\n\n"
 local knob_table = md:match("## The other knobs.-\n\n.-\n\n(.-)\n\n")
 want(rate_table and rate_table:match("| biaxial | RL |") and not rate_table:lower():match("nan"),
      "accuracy.md: the recommended inertial number for 1/3/10%, no NaN")
-want(knob_table and knob_table:match("| biaxial | RL | skin |") and not knob_table:lower():match("nan"),
-     "accuracy.md: the cheapest skin within 1/3/10%, no NaN")
--- Whether each value's runs held their conditions, in the table and in the h5.
-local not_held = attribute("/biaxial/disks/skin/0.5", "not_held")
-want(md:match("| value | seeds | held | CPU %[s%] |") and (not_held == 0 or md:match("%*%*Not held")),
-     string.format("accuracy.md and .h5: the runs that held their conditions (skin 0.5: %d not held)", not_held))
+-- Whether each value's runs held their conditions, in the h5 and the tables; a
+-- recommendation rests only on values whose runs all held (the reference's too).
+for _, v in ipairs{"0.2", "0.5"} do
+    local got_not_held = attribute("/biaxial/disks/skin/" .. v, "not_held")
+    want(got_not_held == not_held_runs["skin " .. v],
+         string.format("accuracy.h5: skin %s, %d runs not held = the runs' own flags", v, got_not_held))
+end
+want(md:match("| value | seeds | held | CPU %[s%] |"), "accuracy.md: a held column per knob table")
+if not_held_runs["skin 0.2"] == 0 and not_held_runs["skin 0.5"] == 0 then
+    want(knob_table and knob_table:match("| biaxial | RL | skin |") and not knob_table:lower():match("nan"),
+         "accuracy.md: the cheapest skin within 1/3/10%, no NaN")
+else
+    want(md:match("%*%*Not held") and not (knob_table and knob_table:match("| biaxial | RL | skin |")),
+         "accuracy.md: skin runs not held are listed, and no skin recommendation rests on them")
+end
 local png = assert(io.open(p.out .. "/figures/error_vs_wall_biaxial.png", "rb"))
 local head, size = png:read(8), png:seek("end")
 png:close()
