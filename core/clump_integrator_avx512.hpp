@@ -32,36 +32,6 @@ struct ClumpStep {
 };
 
 namespace clump_detail {
-inline __m512d pick(__m512d a, __m512i index, __m512d b) { return _mm512_permutex2var_pd(a, index, b); }
-inline __m512i lanes(long e7, long e6, long e5, long e4, long e3, long e2, long e1, long e0) {
-    return _mm512_set_epi64(e7, e6, e5, e4, e3, e2, e1, e0);
-}
-// Elements 0, 2, ..., 14 and 1, 3, ..., 15 of the pair (a, b).
-inline __m512d evens(__m512d a, __m512d b) { return pick(a, lanes(14, 12, 10, 8, 6, 4, 2, 0), b); }
-inline __m512d odds(__m512d a, __m512d b) { return pick(a, lanes(15, 13, 11, 9, 7, 5, 3, 1), b); }
-// a0 b0 a1 b1 a2 b2 a3 b3, and the same of lanes 4-7.
-inline __m512d zip_low(__m512d a, __m512d b) { return pick(a, lanes(11, 3, 10, 2, 9, 1, 8, 0), b); }
-inline __m512d zip_high(__m512d a, __m512d b) { return pick(a, lanes(15, 7, 14, 6, 13, 5, 12, 4), b); }
-
-// fx, fy, t of the eight Loads at l (24 doubles).
-inline void split_loads(const double* l, __m512d& fx, __m512d& fy, __m512d& t) {
-    const __m512d l0 = _mm512_loadu_pd(l), l1 = _mm512_loadu_pd(l + 8), l2 = _mm512_loadu_pd(l + 16);
-    fx = pick(pick(l0, lanes(0, 0, 15, 12, 9, 6, 3, 0), l1), lanes(13, 10, 5, 4, 3, 2, 1, 0), l2);
-    fy = pick(pick(l0, lanes(0, 0, 0, 13, 10, 7, 4, 1), l1), lanes(14, 11, 8, 4, 3, 2, 1, 0), l2);
-    t = pick(pick(l0, lanes(0, 0, 0, 14, 11, 8, 5, 2), l1), lanes(15, 12, 9, 4, 3, 2, 1, 0), l2);
-}
-
-// x and y of eight consecutive Vec2 at v.
-inline void split_vec2(const Vec2* v, __m512d& x, __m512d& y) {
-    const __m512d a = _mm512_loadu_pd(&v[0].x), b = _mm512_loadu_pd(&v[4].x);
-    x = evens(a, b);
-    y = odds(a, b);
-}
-inline void store_vec2(Vec2* v, __m512d x, __m512d y) {
-    _mm512_storeu_pd(&v[0].x, zip_low(x, y));
-    _mm512_storeu_pd(&v[4].x, zip_high(x, y));
-}
-
 // Eight clumps' members are binary and in rows first_row, first_row + 1, ...
 inline bool binary_in_consecutive_rows(const std::uint32_t* first, const std::uint32_t* member_row, std::size_t k) {
     const __m512i iota = _mm512_set_epi32(15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);

@@ -58,6 +58,10 @@ inline DiskDiskProbe probe(const DiskKin& A, const DiskKin& B) {
     return {dx, dy, dx * dx + dy * dy, A.r + B.r};
 }
 
+// The pair's effective mass m_i m_j / (m_i + m_j) (also the linear model's
+// cached dashpots', Scene::cache_dashpot_coefficients: the same bits).
+inline double effective_mass(const DiskKin& A, const DiskKin& B) { return A.m * B.m / (A.m + B.m); }
+
 // Valid for any candidate (overlap <= 0 when apart), as the time step wants.
 inline DiskDiskGeometry geometry(const DiskKin& A, const DiskKin& B, const DiskDiskProbe& p) {
     const ContactNormal nrm = disk_disk_normal(p.dx, p.dy, p.d2, p.reach);
@@ -69,7 +73,7 @@ inline DiskDiskGeometry geometry(const DiskKin& A, const DiskKin& B, const DiskD
     g.point = Vec2{A.x, A.y} + g.arm_i * g.n;
     g.other = {B.x, B.y};
     g.rolling_radius = A.r * B.r / (A.r + B.r);
-    g.m_eff = A.m * B.m / (A.m + B.m);
+    g.m_eff = effective_mass(A, B);
     g.vx = A.vx - B.vx;
     g.vy = A.vy - B.vy;
     g.w_i = A.w;

@@ -51,6 +51,36 @@ inline void transpose8(__m512d r[8]) {
     r[7] = _mm512_permutex2var_pd(u[3], second, u[7]);
 }
 
+inline __m512d pick(__m512d a, __m512i index, __m512d b) { return _mm512_permutex2var_pd(a, index, b); }
+inline __m512i lanes(long e7, long e6, long e5, long e4, long e3, long e2, long e1, long e0) {
+    return _mm512_set_epi64(e7, e6, e5, e4, e3, e2, e1, e0);
+}
+// Elements 0, 2, ..., 14 and 1, 3, ..., 15 of the pair (a, b).
+inline __m512d evens(__m512d a, __m512d b) { return pick(a, lanes(14, 12, 10, 8, 6, 4, 2, 0), b); }
+inline __m512d odds(__m512d a, __m512d b) { return pick(a, lanes(15, 13, 11, 9, 7, 5, 3, 1), b); }
+// a0 b0 a1 b1 a2 b2 a3 b3, and the same of lanes 4-7.
+inline __m512d zip_low(__m512d a, __m512d b) { return pick(a, lanes(11, 3, 10, 2, 9, 1, 8, 0), b); }
+inline __m512d zip_high(__m512d a, __m512d b) { return pick(a, lanes(15, 7, 14, 6, 13, 5, 12, 4), b); }
+
+// fx, fy, t of the eight Loads at l (24 doubles).
+inline void split_loads(const double* l, __m512d& fx, __m512d& fy, __m512d& t) {
+    const __m512d l0 = _mm512_loadu_pd(l), l1 = _mm512_loadu_pd(l + 8), l2 = _mm512_loadu_pd(l + 16);
+    fx = pick(pick(l0, lanes(0, 0, 15, 12, 9, 6, 3, 0), l1), lanes(13, 10, 5, 4, 3, 2, 1, 0), l2);
+    fy = pick(pick(l0, lanes(0, 0, 0, 13, 10, 7, 4, 1), l1), lanes(14, 11, 8, 4, 3, 2, 1, 0), l2);
+    t = pick(pick(l0, lanes(0, 0, 0, 14, 11, 8, 5, 2), l1), lanes(15, 12, 9, 4, 3, 2, 1, 0), l2);
+}
+
+// x and y of eight consecutive Vec2 at v, and back.
+inline void split_vec2(const Vec2* v, __m512d& x, __m512d& y) {
+    const __m512d a = _mm512_loadu_pd(&v[0].x), b = _mm512_loadu_pd(&v[4].x);
+    x = evens(a, b);
+    y = odds(a, b);
+}
+inline void store_vec2(Vec2* v, __m512d x, __m512d y) {
+    _mm512_storeu_pd(&v[0].x, zip_low(x, y));
+    _mm512_storeu_pd(&v[4].x, zip_high(x, y));
+}
+
 // sign(v) in {-1, 0, 1} per lane.
 inline __m512d sign(__m512d v) {
     const __m512d zero = _mm512_setzero_pd();
@@ -77,11 +107,6 @@ Block advance_disks(DiskKin* __restrict kin, Load* __restrict load, const Vec2* 
     const __m512d neg_alpha = _mm512_set1_pd(-alpha);
     const __m512d gx = _mm512_set1_pd(gravity.x), gy = _mm512_set1_pd(gravity.y);
     const __m512d zero = _mm512_setzero_pd();
-    // Load is {fx, fy, t}: 24 doubles for 8 disks; pick every third.
-    const __m512i fx_a = _mm512_set_epi64(0, 0, 15, 12, 9, 6, 3, 0), fx_b = _mm512_set_epi64(13, 10, 5, 4, 3, 2, 1, 0);
-    const __m512i fy_a = _mm512_set_epi64(0, 0, 0, 13, 10, 7, 4, 1), fy_b = _mm512_set_epi64(14, 11, 8, 4, 3, 2, 1, 0);
-    const __m512i t_a = _mm512_set_epi64(0, 0, 0, 14, 11, 8, 5, 2), t_b = _mm512_set_epi64(15, 12, 9, 4, 3, 2, 1, 0);
-    const __m512i even = _mm512_set_epi64(14, 12, 10, 8, 6, 4, 2, 0), odd = _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1);
     __m512d max_d2 = zero, poison = zero, ke = zero, pe = zero, damp = zero;
     for (std::size_t b = 0; b < n; ++b) {
         const std::size_t k = begin + 8 * b;
@@ -90,10 +115,8 @@ Block advance_disks(DiskKin* __restrict kin, Load* __restrict load, const Vec2* 
         for (int q = 0; q < 8; ++q) r[q] = _mm512_load_pd(rows + 8 * q);
         transpose8(r);   // r[0..7] = x, y, vx, vy, w, r, m, (mat, fixity)
         double* l = &load[k].fx;
-        const __m512d l0 = _mm512_loadu_pd(l), l1 = _mm512_loadu_pd(l + 8), l2 = _mm512_loadu_pd(l + 16);
-        __m512d fx = _mm512_permutex2var_pd(_mm512_permutex2var_pd(l0, fx_a, l1), fx_b, l2);
-        __m512d fy = _mm512_permutex2var_pd(_mm512_permutex2var_pd(l0, fy_a, l1), fy_b, l2);
-        __m512d ft = _mm512_permutex2var_pd(_mm512_permutex2var_pd(l0, t_a, l1), t_b, l2);
+        __m512d fx, fy, ft;
+        split_loads(l, fx, fy, ft);   // Load is {fx, fy, t}: 24 doubles for 8 disks
         _mm512_storeu_pd(l, zero);
         _mm512_storeu_pd(l + 8, zero);
         _mm512_storeu_pd(l + 16, zero);
@@ -130,9 +153,9 @@ Block advance_disks(DiskKin* __restrict kin, Load* __restrict load, const Vec2* 
         r[0] = _mm512_fmadd_pd(r[2], hx, r[0]);
         r[1] = _mm512_fmadd_pd(r[3], hx, r[1]);
         _mm512_storeu_pd(angle + k, _mm512_fmadd_pd(r[4], hx, _mm512_loadu_pd(angle + k)));
-        const __m512d ref0 = _mm512_loadu_pd(&ref[k].x), ref1 = _mm512_loadu_pd(&ref[k + 4].x);
-        const __m512d ex = _mm512_sub_pd(r[0], _mm512_permutex2var_pd(ref0, even, ref1));
-        const __m512d ey = _mm512_sub_pd(r[1], _mm512_permutex2var_pd(ref0, odd, ref1));
+        __m512d refx, refy;
+        split_vec2(ref + k, refx, refy);
+        const __m512d ex = _mm512_sub_pd(r[0], refx), ey = _mm512_sub_pd(r[1], refy);
         const __m512d e2 = _mm512_fmadd_pd(ex, ex, _mm512_mul_pd(ey, ey));
         max_d2 = _mm512_max_pd(max_d2, e2);
         poison = _mm512_add_pd(poison, _mm512_mul_pd(zero, _mm512_add_pd(e2, r[4])));

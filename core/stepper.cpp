@@ -249,7 +249,7 @@ void Scene::cache_dashpot_coefficients() {
     c.clear();
 #if defined(__AVX512F__)
     // The linear model's own dashpot, through its stiffness entry (the law in
-    // one place); m_eff as the kernels' geometry (core/contact_geometry.hpp).
+    // one place), at the kernels' effective mass.
     const ContactModel& model = materials_.model();
     if (model.name != std::string("linear") || !has(effects(), kViscous)) return;
     c.resize(disk_pairs_.size());
@@ -257,7 +257,7 @@ void Scene::cache_dashpot_coefficients() {
         const DiskKin& A = disks_.kin[disk_pairs_.pairs[k].i];
         const DiskKin& B = disks_.kin[disk_pairs_.pairs[k].j];
         ContactGeometry g{};
-        g.m_eff = A.m * B.m / (A.m + B.m);
+        g.m_eff = effective_mass(A, B);
         c[k] = pair_stiffness(model, materials_.pair(A.mat, B.mat), g).dashpot;
     }
 #endif

@@ -89,8 +89,8 @@ constexpr std::uint64_t cursor_word(std::uint64_t round, unsigned next, unsigned
 // tasks finished, when no cursor of that round has a task left to take.
 //
 // Another thread's block it takes from only once that block's cursor has
-// stood still for twice the time its own tasks took on average (at once if it
-// had none): the owner is then descheduled or late, not busy with a task.
+// stood still for eight times the time its own tasks took on average (at once
+// if it had none): the owner is then descheduled or late, not busy with a task.
 // Taking from a working owner, to even out a small imbalance, moved that
 // part's bodies and pairs to the other core and back every step: 2 threads
 // ran 5792 disks at 11.0-11.4 ns per particle-step with it, 9.55 without.

@@ -173,7 +173,7 @@ TEST(ContactAvx512, EightPairsAtATimeGiveTheOnePairKernelsBits) {
             for (const DiskPair& p : bed.pairs.pairs) {
                 const DiskKin &A = bed.kin[p.i], &B = bed.kin[p.j];
                 ContactGeometry g{};
-                g.m_eff = A.m * B.m / (A.m + B.m);
+                g.m_eff = effective_mass(A, B);
                 cached.pairs.dashpot_coefficient.push_back(
                     pair_stiffness(linear, bed.coeff[A.mat * bed.materials + B.mat], g).dashpot);
             }
