@@ -112,7 +112,7 @@ void linear_disk_contacts(const DiskContactArgs& a) {
 
     alignas(64) double out_fx[kChunk], out_fy[kChunk], out_s[kChunk], out_ai[kChunk], out_aj[kChunk],
         out_m[kChunk];
-    alignas(64) std::uint8_t out_touch[kChunk];
+    std::uint8_t out_touch[kChunk / 8];   // per block of eight pairs, lane q in bit q
     alignas(64) std::uint64_t ij[8];
     // The load of one body, held in registers over its consecutive pairs.
     constexpr std::uint32_t kNone = 0xffffffffu;
@@ -260,7 +260,7 @@ void linear_disk_contacts(const DiskContactArgs& a) {
                 _mm512_store_pd(out_ai + q0, arm_i);
                 _mm512_store_pd(out_aj + q0, arm_j);
             }
-            for (unsigned q = 0; q < 8; ++q) out_touch[q0 + q] = (touch >> q) & 1u;
+            out_touch[q0 / 8] = touch;
         }
         // The loads, in list order, as the one-pair kernel adds them. The pairs of
         // a first body come one after another: its load stays in registers
@@ -268,37 +268,41 @@ void linear_disk_contacts(const DiskContactArgs& a) {
         // through memory, each waited on the last one's store). It is written
         // back before the next pair's loads are added, so whatever that pair's
         // second body is (even the held one), it finds its load in memory.
-        for (std::size_t q = 0; q < n; ++q) {
-            const std::size_t k = c0 + q;
-            const std::uint32_t i = pairs[k].i, j = pairs[k].j;
-            Load& lj = Defer ? a.deferred[k - a.begin] : load[j];
-            if constexpr (Defer) lj = Load{};
-            if (!out_touch[q]) continue;
-            if (i != held_row) {
-                if (held_row != kNone) load[held_row] = {hx, hy, ht};
-                held_row = i;
-                hx = load[i].fx, hy = load[i].fy, ht = load[i].t;
+        // The pairs that touch, block by block through their lanes' bits: no branch
+        // on a coin toss per pair (about a quarter of the candidates are apart).
+        if constexpr (Defer) std::memset(static_cast<void*>(a.deferred + (c0 - a.begin)), 0, n * sizeof(Load));
+        for (std::size_t q0 = 0; q0 < n; q0 += 8) {
+            for (unsigned bits = out_touch[q0 / 8]; bits != 0; bits &= bits - 1) {
+                const std::size_t q = q0 + static_cast<unsigned>(__builtin_ctz(bits));
+                const std::size_t k = c0 + q;
+                const std::uint32_t i = pairs[k].i, j = pairs[k].j;
+                Load& lj = Defer ? a.deferred[k - a.begin] : load[j];
+                if (i != held_row) {
+                    if (held_row != kNone) load[held_row] = {hx, hy, ht};
+                    held_row = i;
+                    hx = load[i].fx, hy = load[i].fy, ht = load[i].t;
+                }
+                if constexpr (!kFric && !kRoll) {
+                    const double neg_fn = out_s[q], nx = out_ai[q], ny = out_aj[q];
+                    hx = std::fma(neg_fn, nx, hx);
+                    hy = std::fma(neg_fn, ny, hy);
+                    lj.fx = std::fma(-neg_fn, nx, lj.fx);
+                    lj.fy = std::fma(-neg_fn, ny, lj.fy);
+                    continue;
+                }
+                if constexpr (kFric) {
+                    ht = std::fma(out_s[q], out_ai[q], ht);
+                    lj.t = std::fma(out_s[q], out_aj[q], lj.t);
+                }
+                if constexpr (kRoll) {
+                    ht += out_m[q];
+                    lj.t -= out_m[q];
+                }
+                hx += out_fx[q];
+                hy += out_fy[q];
+                lj.fx -= out_fx[q];
+                lj.fy -= out_fy[q];
             }
-            if constexpr (!kFric && !kRoll) {
-                const double neg_fn = out_s[q], nx = out_ai[q], ny = out_aj[q];
-                hx = std::fma(neg_fn, nx, hx);
-                hy = std::fma(neg_fn, ny, hy);
-                lj.fx = std::fma(-neg_fn, nx, lj.fx);
-                lj.fy = std::fma(-neg_fn, ny, lj.fy);
-                continue;
-            }
-            if constexpr (kFric) {
-                ht = std::fma(out_s[q], out_ai[q], ht);
-                lj.t = std::fma(out_s[q], out_aj[q], lj.t);
-            }
-            if constexpr (kRoll) {
-                ht += out_m[q];
-                lj.t -= out_m[q];
-            }
-            hx += out_fx[q];
-            hy += out_fy[q];
-            lj.fx -= out_fx[q];
-            lj.fy -= out_fy[q];
         }
     }
     if (held_row != kNone) load[held_row] = {hx, hy, ht};

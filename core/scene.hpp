@@ -3,6 +3,7 @@
 // ids (creation order, never reused); rows are an internal detail.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -209,6 +210,17 @@ public:
     // machine now (core/thread_governor.hpp; the results are the same bits).
     // Off: always all of them (the thread-count tests, the benchmarks of one count).
     void set_adaptive_threads(bool on) { adaptive_threads_ = on; }
+    // Whether a part's free disks may advance in its contact task, block by
+    // block behind its pairs, while they are in the cache (when every other part
+    // with a pair on its bodies is done). The same bits either way; off only
+    // for the tests and benchmarks that compare.
+    void set_fused_advance(bool on) { fused_advance_ = on; }
+    // Rows per block of a part (the default kBlockRows); for the tests, which
+    // compare blocks with a part in one block.
+    void set_block_rows(std::uint32_t rows) {
+        block_rows_ = std::max<std::uint32_t>(8, rows / 8 * 8);   // whole blocks of the integrator's eight
+        grouped_ = false;
+    }
     // dt > 0: fixed step from the next step on; 0: automatic (safety x bound),
     // computed at the next step.
     void set_time_step(double dt, double safety);
@@ -258,6 +270,7 @@ private:
     void check_domain();
     void begin_energy_tracking();
     void bound_groups();
+    void bound_row_blocks();             // (bound_groups)
     void cache_dashpot_coefficients();   // (bound_groups)
     using PartEnergies = std::array<EnergyStep, kParts>;
     double contact_stage(PartEnergies& e, DiskContactFn disk, DiskContactFn cross, WallContactFn on_walls,
@@ -298,6 +311,25 @@ private:
     std::array<std::size_t, kParts + 1> deferred_into_{};
     std::array<std::uint32_t, kParts> touching_{};
     std::array<std::vector<WallLoad>, kParts> wall_loads_;  // per part, per wall
+    // Each part's rows in blocks of kBlockRows from its first row: where the
+    // block's own pairs, its deferred loads (deferred_to_ is in row order within
+    // a part, slot order within a row) and its wall-pair ranges (wall_ranges_,
+    // one per wall the block's disks touch) end. A block's bodies have all their
+    // loads once its own pairs, its wall pairs and its deferred loads are in
+    // (a pair's second body never comes before its first), so it may advance
+    // while the pairs of the next blocks are still to come.
+    struct RowBlock {
+        std::uint32_t rows_end;
+        std::size_t own_end, deferred_end, walls_end;
+    };
+    // Rows of a block: its rows, loads and pairs (~60 kB) stay in the core's
+    // level 2 cache from its pairs to its advance. A multiple of 8.
+    static constexpr std::uint32_t kBlockRows = 512;
+    std::uint32_t block_rows_ = kBlockRows;
+    std::vector<RowBlock> row_blocks_;
+    std::array<std::size_t, kParts + 1> part_blocks_{};   // part a's: row_blocks_[part_blocks_[a], part_blocks_[a + 1])
+    std::vector<std::array<std::size_t, 2>> wall_ranges_;
+    bool fused_advance_ = true;
     ThreadTeam team_;
     ThreadGovernor governor_;
     bool adaptive_threads_ = true;

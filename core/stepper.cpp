@@ -239,9 +239,48 @@ void Scene::bound_groups() {
     for_each_slot([&](unsigned, std::uint32_t j, std::uint32_t slot) {
         deferred_to_[start[pair_order_.part(j)]++] = {j, slot};
     });
+    bound_row_blocks();
     for (auto& loads : wall_loads_) loads.resize(walls_.size());
     cache_dashpot_coefficients();
     grouped_ = true;
+}
+
+void Scene::bound_row_blocks() {
+    // Each row's deferred loads stay in slot order (the sum apply_deferred forms
+    // per row is that of before), the rows in order.
+    for (unsigned b = 0; b < kParts; ++b)
+        std::stable_sort(deferred_to_.begin() + std::ptrdiff_t(deferred_into_[b]),
+                         deferred_to_.begin() + std::ptrdiff_t(deferred_into_[b + 1]),
+                         [](const DeferredLoad& x, const DeferredLoad& y) { return x.row < y.row; });
+    row_blocks_.clear();
+    wall_ranges_.clear();
+    const std::vector<DiskPair>& dp = disk_pairs_.pairs;
+    const std::vector<WallPair>& wp = wall_pairs_.pairs;
+    std::vector<std::array<std::size_t, 2>> by_wall;   // the part's wall pairs, per wall: what is left
+    for (unsigned a = 0; a < kParts; ++a) {
+        part_blocks_[a] = row_blocks_.size();
+        by_wall.clear();
+        // A part's wall pairs are in (wall, disk) order.
+        for (std::size_t k = wall_groups_[a]; k < wall_groups_[a + 1]; ++k)
+            if (k == wall_groups_[a] || wp[k].wall != wp[k - 1].wall)
+                by_wall.push_back({k, k + 1});
+            else
+                by_wall.back()[1] = k + 1;
+        std::size_t own = disk_groups_[2 * a + 1], deferred = deferred_into_[a];
+        const std::uint32_t last = pair_order_.part_begin(a + 1);
+        for (std::uint32_t first = pair_order_.part_begin(a), end; first < last; first = end) {
+            end = first + std::min(last - first, block_rows_);
+            while (own < disk_groups_[2 * a + 2] && dp[own].i < end) ++own;
+            while (deferred < deferred_into_[a + 1] && deferred_to_[deferred].row < end) ++deferred;
+            for (auto& r : by_wall) {
+                const std::size_t from = r[0];
+                while (r[0] < r[1] && wp[r[0]].disk < end) ++r[0];
+                if (r[0] > from) wall_ranges_.push_back({from, r[0]});
+            }
+            row_blocks_.push_back({end, own, deferred, wall_ranges_.size()});
+        }
+    }
+    part_blocks_[kParts] = row_blocks_.size();
 }
 
 void Scene::cache_dashpot_coefficients() {
@@ -273,44 +312,75 @@ std::size_t range_bound(std::size_t n, unsigned p) { return (n * p) / kParts; }
 }  // namespace
 
 // Two phases of kParts tasks. Phase 0, task a: part a's contacts, its cross
-// pairs putting their second body's load into their deferred slots. Phase 1,
-// task b: the loads deferred into part b, once every part with a pair that
-// touches part b's bodies is done (touching_[b]: b and parts a < b, since a
-// pair belongs to its first body's part); then part b's free disks advance at
-// once, no pair left to read them, and the thread that summed their loads (the
-// team keeps part b on one thread, round after round) still holds them in its
-// cache. Every body's load is thus
-// summed in one order: its own part's pairs in list order, then its deferred
-// loads in slot order. Then the wall loads, part by part. Returns the largest
-// squared displacement of a free disk.
+// pairs putting their second body's load into their deferred slots, then block
+// by block (row_blocks_) its own pairs and its wall pairs. Phase 1, task b: the
+// loads deferred into part b, once every part with a pair that touches part
+// b's bodies is done (touching_[b]: b and parts a < b, since a pair belongs to
+// its first body's part); then part b's free disks advance, no pair left to
+// read them. On one thread, where the other parts in touching_[b] are done when
+// task b of phase 0 starts (always, in task order), it does phase 1's work itself, each
+// block right behind its pairs while the block's rows are in the cache; its
+// phase 1 task has nothing left. Either way every body's load is summed in
+// one order: its part's cross pairs, its own pairs in list order, its wall
+// pairs, then its deferred loads in slot order; the disks advance in the same
+// blocks, and their energies go to a sum of their own. Then the wall loads,
+// part by part. Returns the largest squared displacement of a free disk.
 double Scene::contact_stage(PartEnergies& e, DiskContactFn disk, DiskContactFn cross, WallContactFn on_walls,
                             IntegrateFn loose) {
     std::atomic<unsigned> contacts_done{0};   // bit a: part a's contacts are done
     std::array<double, kParts> max_d2{};
+    PartEnergies advance_energy{};
+    std::array<unsigned char, kParts> advanced{};   // part b's disks advanced in its phase 0 task
+    // Block m (of part b): its deferred loads, then its free disks advance.
+    auto advance_block = [&](unsigned b, std::size_t m) {
+        const bool head = m == part_blocks_[b];
+        const std::uint32_t first = head ? pair_order_.part_begin(b) : row_blocks_[m - 1].rows_end;
+        const std::size_t deferred = head ? deferred_into_[b] : row_blocks_[m - 1].deferred_end;
+        apply_deferred(deferred_to_.data() + deferred, deferred_to_.data() + row_blocks_[m].deferred_end,
+                       deferred_.data(), disks_.load.data());
+        const std::size_t begin = std::min<std::size_t>(first, free_disks_);
+        const std::size_t end = std::min<std::size_t>(row_blocks_[m].rows_end, free_disks_);
+        if (begin < end)
+            max_d2[b] = worst(max_d2[b], loose(IntegratorArgs{&disks_, &clumps_, begin, end, settings_.gravity,
+                                                              settings_.local_damping, 0.5 * (dt_prev_ + dt_), dt_,
+                                                              &advance_energy[b]}));
+    };
+    // On one thread only: with more, the parts whose neighbours are not done yet
+    // (the first of each thread's block, and more) leave their disks to phase 1,
+    // to their own thread, while the others idle (two threads: 9.9 -> 11.5 ns per
+    // particle-step at 5792 disks).
+    const bool fuse = fused_advance_ && team_.active() == 1;
     auto job = [&](unsigned task) {
         if (task >= kParts) {
             const unsigned b = task - kParts;
             const unsigned needed = touching_[b];
             wait_until([&] { return (contacts_done.load(std::memory_order_acquire) & needed) == needed; });
-            apply_deferred(deferred_to_.data() + deferred_into_[b], deferred_to_.data() + deferred_into_[b + 1],
-                           deferred_.data(), disks_.load.data());
-            const std::size_t begin = std::min<std::size_t>(pair_order_.part_begin(b), free_disks_);
-            const std::size_t end = std::min<std::size_t>(pair_order_.part_begin(b + 1), free_disks_);
-            if (begin < end)
-                max_d2[b] = loose(IntegratorArgs{&disks_, &clumps_, begin, end, settings_.gravity,
-                                                 settings_.local_damping, 0.5 * (dt_prev_ + dt_), dt_, &e[b]});
+            if (advanced[b]) return;
+            for (std::size_t m = part_blocks_[b]; m < part_blocks_[b + 1]; ++m) advance_block(b, m);
             return;
         }
         const unsigned a = task;
+        const unsigned others = touching_[a] & ~(1u << a);
+        const bool fused = fuse && (contacts_done.load(std::memory_order_acquire) & others) == others;
         const ContactArgs base{disks_.kin.data(), disks_.load.data(), materials_.pairs.data(),
                                static_cast<unsigned>(materials_.size()), dt_, &e[a]};
         const std::size_t cross_begin = disk_groups_[2 * a], own_begin = disk_groups_[2 * a + 1];
         if (own_begin > cross_begin)
             cross(DiskContactArgs{base, &disk_pairs_, cross_begin, own_begin, deferred_.data() + cross_begin_[a]});
-        disk(DiskContactArgs{base, &disk_pairs_, own_begin, disk_groups_[2 * a + 2], nullptr});
         std::vector<WallLoad>& loads = wall_loads_[a];
         std::fill(loads.begin(), loads.end(), WallLoad{});
-        on_walls(WallContactArgs{base, &wall_pairs_, wall_groups_[a], wall_groups_[a + 1], &walls_, loads.data()});
+        std::size_t own = own_begin;
+        std::size_t walls = part_blocks_[a] > 0 ? row_blocks_[part_blocks_[a] - 1].walls_end : 0;
+        for (std::size_t m = part_blocks_[a]; m < part_blocks_[a + 1]; ++m) {
+            const RowBlock& block = row_blocks_[m];
+            if (block.own_end > own) disk(DiskContactArgs{base, &disk_pairs_, own, block.own_end, nullptr});
+            own = block.own_end;
+            for (; walls < block.walls_end; ++walls)
+                on_walls(WallContactArgs{base, &wall_pairs_, wall_ranges_[walls][0], wall_ranges_[walls][1], &walls_,
+                                         loads.data()});
+            if (fused) advance_block(a, m);
+        }
+        advanced[a] = fused;
         contacts_done.fetch_or(1u << a, std::memory_order_release);
     };
     team_.run(job, 2 * kParts, 2);
@@ -329,6 +399,7 @@ double Scene::contact_stage(PartEnergies& e, DiskContactFn disk, DiskContactFn c
         wall_w.contacts = sum.contacts;
         wall_w.contact_stiffness = sum.contact_stiffness;
     }
+    for (unsigned b = 0; b < kParts; ++b) e[b] += advance_energy[b];
     double all = 0.0;
     for (double d2 : max_d2) all = worst(all, d2);
     return all;

@@ -137,7 +137,7 @@ TEST(Threads, ClumpBedWithServoAndBodyChangesIsBitIdentical) {
 // A jostling bed: a lattice of slightly overlapping frictional disks with
 // rolling resistance, moving and spinning at random, in a box of walls, with
 // binary clumps thrown down onto it from the space above.
-Scene jostling_bed(unsigned threads) {
+Scene jostling_bed(unsigned threads, unsigned nx = 24, unsigned ny = 16) {
     SceneSettings set;
     set.gravity = {0.0, -9.81};
     set.track_energy = true;
@@ -147,8 +147,8 @@ Scene jostling_bed(unsigned threads) {
     m["rolling_friction"] = 0.1;
     m["damping_ratio"] = 0.9;   // the clumps land instead of bouncing off
     LatticeDef lattice;
-    lattice.nx = 24;
-    lattice.ny = 16;
+    lattice.nx = nx;
+    lattice.ny = ny;
     lattice.spacing = 2e-3;
     lattice.overlap = 0.0;
     lattice.jitter = 0.0;
@@ -196,6 +196,44 @@ TEST(Threads, StateHashIsTheSameForOneToFourThreads) {
         for (const Vec2& v : s.clumps().vel) EXPECT_LT(norm(v), 1.0);
     }
     for (unsigned k = 1; k < hashes.size(); ++k) EXPECT_EQ(hashes[0], hashes[k]) << k + 1 << " threads";
+}
+
+// On one thread a part's disks advance in its contact task, block by block
+// right behind the block's pairs (Scene::set_fused_advance); otherwise in a
+// task of their own after all the contacts. A bed of 12,600 disks has two row
+// blocks (Scene::kBlockRows) in each part, so blocks advance while the next
+// block's pairs, walls and deferred loads are still to come: the state and
+// every energy of the ledger are the same bits as with the disks advanced
+// apart and on two threads; and the state is the same bits as with every part
+// in one block (where a body's loads are all in before any disk advances; the
+// energies, summed per block, differ there in round-off).
+TEST(Threads, DisksAdvancingBehindTheirPairsGiveTheSameBits) {
+    std::vector<Scene> runs;
+    for (int variant = 0; variant < 4; ++variant) {
+        runs.push_back(jostling_bed(variant == 2 ? 2 : 1, 140, 90));
+        Scene& s = runs.back();
+        s.set_adaptive_threads(false);
+        if (variant == 1) s.set_fused_advance(false);
+        if (variant == 3) s.set_block_rows(1u << 30);
+        s.step(300);
+    }
+    const Scene& fused = runs[0];
+    ASSERT_GT(fused.disks().size(), 16u * 512u);   // two blocks a part, at least
+    EXPECT_GT(fused.pair_split().cross, 500u);
+    EXPECT_GT(fused.contact_counts().disk_wall, 100u);
+    EXPECT_GT(fused.energy().friction, 0.0);
+    for (std::size_t k = 1; k < runs.size(); ++k) {
+        const Scene& other = runs[k];
+        EXPECT_EQ(state_hash(fused), state_hash(other)) << "run " << k;
+        const EnergyLedger a = fused.energy(), b = other.energy();
+        for (auto field : {&EnergyLedger::kinetic, &EnergyLedger::elastic, &EnergyLedger::gravity_potential,
+                           &EnergyLedger::friction, &EnergyLedger::local_damping, &EnergyLedger::viscous_damping,
+                           &EnergyLedger::rolling, &EnergyLedger::wall_work, &EnergyLedger::boundary_work})
+            if (k < 3)
+                EXPECT_TRUE(same_bits(a.*field, b.*field)) << "run " << k << ": " << a.*field << " against " << b.*field;
+            else   // the energies are summed per block: round-off apart
+                EXPECT_NEAR(a.*field, b.*field, 1e-12 * std::abs(a.*field) + 1e-300) << "run " << k;
+    }
 }
 
 TEST(Threads, SwitchingThreadCountMidRunChangesNothing) {
