@@ -35,12 +35,15 @@ struct ContactForce {
     double fx, fy, s, fe, kn;
 };
 
-// A pair list's state arrays as plain pointers, read once per kernel call.
+// A pair list's state arrays as plain pointers, read once per kernel call;
+// the dashpot coefficients where Scene::cache_dashpot_coefficients holds them.
 struct StateArrays {
     double *shear, *dashpot, *rolling, *normal;
+    const double* dashpot_c;
     template <typename Pair>
     explicit StateArrays(PairSet<Pair>& p)
-        : shear(p.shear.data()), dashpot(p.dashpot.data()), rolling(p.rolling.data()), normal(p.normal.data()) {}
+        : shear(p.shear.data()), dashpot(p.dashpot.data()), rolling(p.rolling.data()), normal(p.normal.data()),
+          dashpot_c(p.dashpot_coefficient.size() == p.size() ? p.dashpot_coefficient.data() : nullptr) {}
 };
 
 // The normal, damping and tangential laws on one contact's geometry, for
@@ -51,8 +54,12 @@ inline ContactForce contact_law(const PairCoefficients& c, const Geometry& g, co
     const NormalForce n = Law::Normal::force(c, g);
     ContactForce f{0.0, 0.0, 0.0, n.fe, n.k};
     double fn = f.fe;
-    if constexpr (has(E, kViscous))
-        fn += Law::Damping::template force<E>(c, n.k, g.m_eff, g.vn(), dt, state.dashpot[k], viscous);
+    if constexpr (has(E, kViscous)) {
+        if (state.dashpot_c)
+            fn += Law::Damping::template force_given<E>(state.dashpot_c[k], g.vn(), dt, state.dashpot[k], viscous);
+        else
+            fn += Law::Damping::template force<E>(c, n.k, g.m_eff, g.vn(), dt, state.dashpot[k], viscous);
+    }
     f.fx = -fn * g.n.x;
     f.fy = -fn * g.n.y;
     if constexpr (has(E, kTrackEnergy)) elastic += Law::Normal::energy(c, g, f.fe);

@@ -182,7 +182,12 @@ struct ViscousDamping {
     template <unsigned E>
     static double force(const PairCoefficients& c, double kn, double m_eff, double v_approach, double dt,
                         double& last, double& dissipated) {
-        const double f = 2.0 * c.damping * std::sqrt(m_eff * kn) * v_approach;
+        return force_given<E>(2.0 * c.damping * std::sqrt(m_eff * kn), v_approach, dt, last, dissipated);
+    }
+    // The same with the coefficient c known (a linear spring's, cached per pair).
+    template <unsigned E>
+    static double force_given(double coefficient, double v_approach, double dt, double& last, double& dissipated) {
+        const double f = coefficient * v_approach;
         if constexpr (has(E, kTrackEnergy)) {
             dissipated += 0.5 * dt * v_approach * (last + f);
             last = f;
@@ -242,5 +247,8 @@ struct ModelLaw {
         return N::energy(c, g, fn) + T::energy(c, g, fs);
     }
 };
+
+// The linear model's laws (core/model_linear.cpp; its wide kernels, core/model_linear_avx512.cpp).
+using LinearLaw = ModelLaw<LinearNormal, CoulombShear, RollingResistance, ViscousDamping>;
 
 }  // namespace grainlab

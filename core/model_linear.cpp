@@ -7,7 +7,7 @@
 namespace grainlab {
 
 namespace {
-using Law = ModelLaw<LinearNormal, CoulombShear, RollingResistance, ViscousDamping>;
+using Law = LinearLaw;
 }  // namespace
 
 const ContactModel& linear_model() {
@@ -16,8 +16,9 @@ const ContactModel& linear_model() {
             "linear",
             "linear normal and shear springs (per body, in series), Coulomb slip, rolling resistance, dashpot");
 #if defined(__AVX512F__)
-        // Disk-disk eight pairs at a time: the same bits (core/model_linear_avx512.cpp).
+        // Disk-disk and disk-wall eight pairs at a time: the same bits (core/model_linear_avx512.cpp).
         m.disk_kernel = &linear_wide_disk_kernel;
+        m.wall_kernel = &linear_wide_wall_kernel;
 #endif
         return m;
     }();
@@ -27,5 +28,7 @@ const ContactModel& linear_model() {
 DiskContactFn linear_one_pair_disk_kernel(unsigned effects, bool cross) {
     return kernels::Kernels<Law>::disk_kernel(effects, cross);
 }
+
+WallContactFn linear_one_pair_wall_kernel(unsigned effects) { return kernels::Kernels<Law>::wall_kernel(effects); }
 
 }  // namespace grainlab

@@ -4,6 +4,7 @@
 #include "core/contact_kernel_avx512.hpp"
 #include "core/contact_kernel_impl.hpp"
 #include "core/contact_models.hpp"
+#include "core/wall_kernel_avx512.hpp"
 
 #if defined(__AVX512F__)
 namespace grainlab {
@@ -18,11 +19,24 @@ struct WideDiskContact {
 };
 constexpr auto kWideDisk = kernel_table<WideDiskContact, kContactEffectBits + 1>();
 
+template <unsigned E>
+struct WideWallContact {
+    static void run(const WallContactArgs& a) {
+        if constexpr (has(E, kTrackEnergy))
+            kernels::WallContact<LinearLaw, E>::run(a);
+        else
+            avx512::linear_wall_contacts<LinearLaw, E>(a);
+    }
+};
+constexpr auto kWideWall = kernel_table<WideWallContact, kContactEffectBits>();
+
 }  // namespace
 
 DiskContactFn linear_wide_disk_kernel(unsigned effects, bool cross) {
     return kWideDisk[(effects & kernels::kContactMask) | (cross ? kernels::kDeferSecond : 0u)];
 }
+
+WallContactFn linear_wide_wall_kernel(unsigned effects) { return kWideWall[effects & kernels::kContactMask]; }
 
 }  // namespace grainlab
 #endif

@@ -284,22 +284,27 @@ void Scene::bound_row_blocks() {
 }
 
 void Scene::cache_dashpot_coefficients() {
-    std::vector<double>& c = disk_pairs_.dashpot_coefficient;
-    c.clear();
-#if defined(__AVX512F__)
-    // The linear model's own dashpot, through its stiffness entry (the law in
-    // one place), at the kernels' effective mass.
+    // The linear model's own dashpot c = 2 z sqrt(m_eff k_n), through its
+    // stiffness entry (the law in one place), at the kernels' effective mass: a
+    // pair's c changes only with its bodies, and the kernels multiply by it
+    // instead of taking a square root (and for a disk pair a division) per step.
+    disk_pairs_.dashpot_coefficient.clear();
+    wall_pairs_.dashpot_coefficient.clear();
     const ContactModel& model = materials_.model();
     if (model.name != std::string("linear") || !has(effects(), kViscous)) return;
-    c.resize(disk_pairs_.size());
-    for (std::size_t k = 0; k < c.size(); ++k) {
-        const DiskKin& A = disks_.kin[disk_pairs_.pairs[k].i];
-        const DiskKin& B = disks_.kin[disk_pairs_.pairs[k].j];
+    auto coefficient = [&](const DiskKin& d, std::uint32_t other_mat, double m_eff) {
         ContactGeometry g{};
-        g.m_eff = effective_mass(A, B);
-        c[k] = pair_stiffness(model, materials_.pair(A.mat, B.mat), g).dashpot;
+        g.m_eff = m_eff;
+        return pair_stiffness(model, materials_.pair(d.mat, other_mat), g).dashpot;
+    };
+    for (const DiskPair& p : disk_pairs_.pairs) {
+        const DiskKin &A = disks_.kin[p.i], &B = disks_.kin[p.j];
+        disk_pairs_.dashpot_coefficient.push_back(coefficient(A, B.mat, effective_mass(A, B)));
     }
-#endif
+    for (const WallPair& p : wall_pairs_.pairs) {
+        const DiskKin& D = disks_.kin[p.disk];
+        wall_pairs_.dashpot_coefficient.push_back(coefficient(D, walls_[p.wall].mat, D.m));
+    }
 }
 
 namespace {

@@ -21,6 +21,7 @@
 #include "core/contact_kernels.hpp"
 #include "core/contact_models.hpp"
 #include "core/effects.hpp"
+#include "core/wall.hpp"
 
 namespace grainlab {
 namespace {
@@ -223,6 +224,160 @@ TEST(ContactAvx512, EightPairsAtATimeGiveTheOnePairKernelsBits) {
         }
     EXPECT_EQ(compared, 2 * 3 * 3 * 16 * 2);
     EXPECT_GT(energies, 0);   // slip and stored energy were booked at all
+}
+
+// The disk-wall kernels: a closed box of four walls joined at its corners
+// (the joint rule), a fifth wall, tilted, moving and turning, and a wall of
+// zero length; disks along each, some touching, some apart, some in the
+// corners (a block with an end-point contact goes the one-pair way), one with
+// its centre on a wall's line (the fixed normal). The pairs in (wall, disk)
+// order, as a part's are.
+struct WallBed {
+    std::vector<DiskKin> kin;
+    std::vector<Wall> walls;
+    WallPairs pairs;
+    std::vector<PairCoefficients> coeff;
+    unsigned materials = 1;
+};
+
+WallBed make_wall_bed(unsigned materials, unsigned seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    WallBed b;
+    b.materials = materials;
+    auto wall = [&](Vec2 p, Vec2 q) {
+        Wall w;
+        w.a = p, w.b = q;
+        w.pivot = 0.5 * (p + q);
+        w.mat = static_cast<std::uint32_t>(b.walls.size() % materials);
+        w.id = static_cast<std::uint32_t>(b.walls.size());
+        b.walls.push_back(w);
+    };
+    const double L = 0.03;
+    wall({0, 0}, {L, 0}), wall({L, 0}, {L, L}), wall({L, L}, {0, L}), wall({0, L}, {0, 0});
+    wall({0.01, 0.012}, {0.02, 0.018});
+    wall({0.015, 0.005}, {0.015, 0.005});   // zero length
+    b.walls[4].moved_velocity = {0.3, -0.2}, b.walls[4].moved_omega = 4.0;
+    b.walls[0].moved_velocity = {0.0, 0.05};
+    for (int k = 0; k < 400; ++k) {
+        DiskKin d{};
+        d.r = 1e-3 * (0.8 + 0.4 * u(rng));
+        // Near a wall: along one of the box's sides, or about the tilted wall.
+        const int side = k % 6;
+        const double t = u(rng), gap = d.r * (0.8 + 0.4 * u(rng));
+        if (side < 4) {
+            const double along = L * (k % 40 == 0 ? (k % 80 == 0 ? 0.0 : 1.0) : t);   // some in the corners
+            const Vec2 pts[4] = {{along, gap}, {L - gap, along}, {along, L - gap}, {gap, along}};
+            d.x = pts[side].x, d.y = pts[side].y;
+        } else if (side == 4) {
+            d.x = 0.01 + 0.01 * t - 0.6 * gap * (u(rng) - 0.5), d.y = 0.012 + 0.006 * t + gap * (u(rng) - 0.5);
+        } else {
+            d.x = 0.015 + gap * (u(rng) - 0.5), d.y = 0.005 + gap * (u(rng) - 0.5);
+        }
+        d.vx = u(rng) - 0.5, d.vy = u(rng) - 0.5, d.w = 200.0 * (u(rng) - 0.5);
+        d.m = 1e-5 * (0.5 + u(rng));
+        d.mat = static_cast<std::uint32_t>(rng() % materials);
+        b.kin.push_back(d);
+    }
+    b.kin[6].x = 0.015, b.kin[6].y = 0.015;   // its centre on the tilted wall's line
+    for (std::uint32_t w = 0; w < b.walls.size(); ++w)
+        for (std::uint32_t i = 0; i < b.kin.size(); ++i) {
+            const Vec2 c{b.kin[i].x, b.kin[i].y};
+            const Vec2 q = closest_on_segment(b.walls[w].a, b.walls[w].b, c);
+            const double reach = b.kin[i].r + 4e-4;
+            if (dot(q - c, q - c) < reach * reach) b.pairs.pairs.push_back({i, w});
+        }
+    for (std::size_t k = 0; k < b.pairs.size(); ++k) {
+        b.pairs.shear.push_back(1e5 * (u(rng) - 0.5));
+        b.pairs.rolling.push_back(10.0 * (u(rng) - 0.5));
+        b.pairs.dashpot.push_back(0.0);
+        b.pairs.normal.push_back(0.0);
+    }
+    b.coeff = make_bed(materials, seed).coeff;
+    return b;
+}
+
+struct WallResult {
+    std::vector<Load> load;
+    std::vector<WallLoad> on_walls;
+    std::vector<double> shear, rolling, normal;
+};
+
+WallResult run_walls(WallContactFn kernel, WallBed b, std::size_t begin, std::size_t end) {
+    WallResult r;
+    r.load.assign(b.kin.size(), Load{});
+    for (std::size_t k = 0; k < r.load.size(); ++k) r.load[k] = {1e-3 * double(k), -2e-3 * double(k), 1e-6};
+    r.on_walls.assign(b.walls.size(), WallLoad{});
+    EnergyStep energy;
+    WallContactArgs a{};
+    a.kin = b.kin.data();
+    a.load = r.load.data();
+    a.coeff = b.coeff.data();
+    a.materials = b.materials;
+    a.dt = 2e-7;
+    a.energy = &energy;
+    a.pairs = &b.pairs;
+    a.begin = begin;
+    a.end = end;
+    a.walls = &b.walls;
+    a.wall_loads = r.on_walls.data();
+    kernel(a);
+    r.shear = b.pairs.shear;
+    r.rolling = b.pairs.rolling;
+    r.normal = b.pairs.normal;
+    return r;
+}
+
+TEST(ContactAvx512, WallPairsEightAtATimeGiveTheOnePairKernelsBits) {
+#if !defined(__AVX512F__)
+    GTEST_SKIP() << "built without AVX-512: the linear model runs its one-pair kernel";
+#endif
+    const ContactModel& linear = linear_model();
+    int compared = 0;
+    for (unsigned materials : {1u, 3u})
+        for (unsigned seed : {1u, 2u}) {
+            const WallBed bed = make_wall_bed(materials, seed);
+            WallBed cached = bed;   // (const below: the list of the two beds)
+            for (const WallPair& p : bed.pairs.pairs) {
+                ContactGeometry g{};
+                g.m_eff = bed.kin[p.disk].m;
+                cached.pairs.dashpot_coefficient.push_back(
+                    pair_stiffness(linear, bed.coeff[bed.kin[p.disk].mat * bed.materials + bed.walls[p.wall].mat], g)
+                        .dashpot);
+            }
+            const std::size_t n = bed.pairs.size();
+            ASSERT_GT(n, 300u);
+            int touching = 0;
+            for (const auto& [lo, hi] : {std::pair<std::size_t, std::size_t>{0, n}, {5, n - 3}}) {
+                for (unsigned effects = 0; effects < (1u << kContactEffectBits); ++effects) {
+                    const WallResult one = run_walls(linear_one_pair_wall_kernel(effects), bed, lo, hi);
+                    for (const WallBed* b : {&bed, static_cast<const WallBed*>(&cached)}) {
+                        const WallResult wide = run_walls(linear.wall_kernel(effects), *b, lo, hi);
+                        const std::string what = "effects " + std::to_string(effects) + ", " +
+                                                 std::to_string(materials) + " materials, pairs [" +
+                                                 std::to_string(lo) + ", " + std::to_string(hi) + ")" +
+                                                 (b == &cached ? ", cached dashpots" : "");
+                        EXPECT_EQ(difference(wide.load, one.load), "") << "loads, " << what;
+                        EXPECT_EQ(difference(wide.shear, one.shear), "") << "shear history, " << what;
+                        EXPECT_EQ(difference(wide.rolling, one.rolling), "") << "rolling history, " << what;
+                        EXPECT_EQ(difference(wide.normal, one.normal), "") << "normal forces, " << what;
+                        for (std::size_t w = 0; w < bed.walls.size(); ++w) {
+                            const WallLoad &x = wide.on_walls[w], &y = one.on_walls[w];
+                            const std::vector<double> xs{x.force.x, x.force.y, x.moment, x.contact_stiffness};
+                            const std::vector<double> ys{y.force.x, y.force.y, y.moment, y.contact_stiffness};
+                            EXPECT_EQ(difference(xs, ys), "") << "wall " << w << ", " << what;
+                            EXPECT_EQ(x.contacts, y.contacts) << "wall " << w << ", " << what;
+                        }
+                        ++compared;
+                    }
+                    if (effects == 0 && lo == 0)
+                        for (double f : one.normal) touching += f > 0.0;
+                }
+            }
+            EXPECT_GT(touching, int(n / 10)) << "touching pairs of " << n;
+            EXPECT_LT(touching, int(n - n / 10)) << "touching pairs of " << n;
+        }
+    EXPECT_EQ(compared, 2 * 2 * 2 * 16 * 2);
 }
 
 }  // namespace
