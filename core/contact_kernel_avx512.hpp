@@ -57,6 +57,22 @@ struct EnergyLanes {
     }
 };
 
+// A body's material index in each lane, from the last field of its transposed
+// rows (mat in the low 32 bits, fixity in the high).
+inline __m512i material_of(__m512d last_field) {
+    return _mm512_and_si512(_mm512_castpd_si512(last_field), _mm512_set1_epi64(0xffffffff));
+}
+
+// Coefficient `slot` of each lane's pair: one material's, or gathered by the
+// pair of materials (mi, mj) from the table of `materials` squared rows.
+inline __m512d pair_coefficient(const double* coeff, bool one_material, __m512i mi, __m512i mj, unsigned materials,
+                                __mmask8 live, int slot) {
+    if (one_material) return _mm512_set1_pd(coeff[slot]);
+    const __m512i row = _mm512_add_epi64(_mm512_mullo_epi64(mi, _mm512_set1_epi64(materials)), mj);
+    const __m512i at = _mm512_add_epi64(_mm512_slli_epi64(row, 3), _mm512_set1_epi64(slot));
+    return _mm512_mask_i64gather_pd(_mm512_setzero_pd(), live, at, coeff, 8);
+}
+
 // The capped spring of the shear force and the rolling torque (the one-pair
 // kernel's shear_update): clamp(old - k rate dt, +-cap) where the pair touches
 // and k > 0, else 0. With Energy, its slip work and stored energy are added
@@ -107,8 +123,6 @@ void linear_disk_contacts(const DiskContactArgs& a) {
     const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
     const __m512d dt = _mm512_set1_pd(a.dt), coincident = _mm512_set1_pd(kCoincidentFraction);
     const __m512d sign_bit = _mm512_set1_pd(-0.0);
-    const __m512i low32 = _mm512_set1_epi64(0xffffffff);
-    const __m512i materials = _mm512_set1_epi64(a.materials);
 
     alignas(64) double out_fx[kChunk], out_fy[kChunk], out_s[kChunk], out_ai[kChunk], out_aj[kChunk],
         out_m[kChunk];
@@ -165,12 +179,8 @@ void linear_disk_contacts(const DiskContactArgs& a) {
 
             // The pair's coefficients: one material, or gathered by the pair of materials.
             auto coefficient = [&](int slot) {
-                if (one_material) return _mm512_set1_pd(coeff[slot]);
-                const __m512i mi = _mm512_and_si512(_mm512_castpd_si512(A[7]), low32);
-                const __m512i mj = _mm512_and_si512(_mm512_castpd_si512(B[7]), low32);
-                const __m512i row = _mm512_add_epi64(_mm512_mullo_epi64(mi, materials), mj);
-                const __m512i at = _mm512_add_epi64(_mm512_slli_epi64(row, 3), _mm512_set1_epi64(slot));
-                return _mm512_mask_i64gather_pd(zero, live, at, coeff, 8);
+                return pair_coefficient(coeff, one_material, material_of(A[7]), material_of(B[7]), a.materials, live,
+                                        slot);
             };
 
             // Linear normal spring and dashpot: fe = kn overlap, fn = fe + 2 z sqrt(m_eff kn) vn.

@@ -46,7 +46,6 @@ void linear_wall_contacts(const WallContactArgs& a) {
     const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
     const __m512d dt = _mm512_set1_pd(a.dt), coincident = _mm512_set1_pd(kCoincidentFraction);
     const __m512d joint_tolerance = _mm512_set1_pd(1e-18);   // duplicate_at_joint's
-    const __m512i low32 = _mm512_set1_epi64(0xffffffff);
 
     alignas(64) double out_fx[8], out_fy[8], out_s[8], out_arm[8], out_m[8], out_kn[8], out_moment[8];
     alignas(64) std::uint64_t rows[8];
@@ -73,7 +72,7 @@ void linear_wall_contacts(const WallContactArgs& a) {
         const __m512d mvx = _mm512_set1_pd(W.moved_velocity.x), mvy = _mm512_set1_pd(W.moved_velocity.y);
         const __m512d om = _mm512_set1_pd(W.moved_omega);
         const __m512d pivx = _mm512_set1_pd(W.pivot.x), pivy = _mm512_set1_pd(W.pivot.y);
-        const __m512i wall_mat = _mm512_set1_epi64(W.mat), materials = _mm512_set1_epi64(a.materials);
+        const __m512i wall_mat = _mm512_set1_epi64(W.mat);
 
         for (std::size_t k = r0; k < r1; k += 8) {
             const unsigned lanes = static_cast<unsigned>(std::min<std::size_t>(8, r1 - k));
@@ -127,11 +126,7 @@ void linear_wall_contacts(const WallContactArgs& a) {
             const __m512d vy = _mm512_sub_pd(D[3], _mm512_fmadd_pd(om, relx, mvy));
 
             auto coefficient = [&](int slot) {
-                if (one_material) return _mm512_set1_pd(coeff[slot]);
-                const __m512i md = _mm512_and_si512(_mm512_castpd_si512(D[7]), low32);
-                const __m512i row = _mm512_add_epi64(_mm512_mullo_epi64(md, materials), wall_mat);
-                const __m512i at = _mm512_add_epi64(_mm512_slli_epi64(row, 3), _mm512_set1_epi64(slot));
-                return _mm512_mask_i64gather_pd(zero, live, at, coeff, 8);
+                return pair_coefficient(coeff, one_material, material_of(D[7]), wall_mat, a.materials, live, slot);
             };
 
             const __m512d kn = coefficient(kKn);

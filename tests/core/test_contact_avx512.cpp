@@ -101,18 +101,26 @@ struct Result {
     EnergyStep energy;
 };
 
-Result run(DiskContactFn kernel, Bed b, std::size_t begin, std::size_t end, bool cross) {
-    Result r;
-    r.load.assign(b.kin.size(), Load{});
-    for (std::size_t k = 0; k < r.load.size(); ++k) r.load[k] = {1e-3 * double(k), -2e-3 * double(k), 1e-6};
-    r.deferred.assign(end - begin, Load{7.0, 7.0, 7.0});   // the cross kernel must overwrite every slot
-    DiskContactArgs a{};
+// The arguments both pair kinds share, with loads that start nonzero (the
+// kernels add to them) in `load`.
+template <typename Args, typename AnyBed>
+Args bed_args(const AnyBed& b, std::vector<Load>& load, EnergyStep* energy) {
+    load.assign(b.kin.size(), Load{});
+    for (std::size_t k = 0; k < load.size(); ++k) load[k] = {1e-3 * double(k), -2e-3 * double(k), 1e-6};
+    Args a{};
     a.kin = b.kin.data();
-    a.load = r.load.data();
+    a.load = load.data();
     a.coeff = b.coeff.data();
     a.materials = b.materials;
     a.dt = 2e-7;
-    a.energy = &r.energy;
+    a.energy = energy;
+    return a;
+}
+
+Result run(DiskContactFn kernel, Bed b, std::size_t begin, std::size_t end, bool cross) {
+    Result r;
+    r.deferred.assign(end - begin, Load{7.0, 7.0, 7.0});   // the cross kernel must overwrite every slot
+    DiskContactArgs a = bed_args<DiskContactArgs>(b, r.load, &r.energy);
     a.pairs = &b.pairs;
     a.begin = begin;
     a.end = end;
@@ -305,17 +313,9 @@ struct WallResult {
 
 WallResult run_walls(WallContactFn kernel, WallBed b, std::size_t begin, std::size_t end) {
     WallResult r;
-    r.load.assign(b.kin.size(), Load{});
-    for (std::size_t k = 0; k < r.load.size(); ++k) r.load[k] = {1e-3 * double(k), -2e-3 * double(k), 1e-6};
     r.on_walls.assign(b.walls.size(), WallLoad{});
     EnergyStep energy;
-    WallContactArgs a{};
-    a.kin = b.kin.data();
-    a.load = r.load.data();
-    a.coeff = b.coeff.data();
-    a.materials = b.materials;
-    a.dt = 2e-7;
-    a.energy = &energy;
+    WallContactArgs a = bed_args<WallContactArgs>(b, r.load, &energy);
     a.pairs = &b.pairs;
     a.begin = begin;
     a.end = end;
