@@ -1,5 +1,5 @@
 // The linear model's disk-disk kernel eight pairs at a time with AVX-512, for
-// the variants without energy bookkeeping (core/model_linear.cpp picks it).
+// every variant of the effects (core/model_linear_avx512.cpp picks it).
 // The one-pair kernel (core/contact_kernel_impl.hpp) waits on a square root
 // and two divisions per pair; here they run eight lanes wide.
 //

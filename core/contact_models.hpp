@@ -12,8 +12,7 @@ const ContactModel& linear_model();
 // AVX-512, core/model_linear_avx512.cpp: the model's own there).
 DiskContactFn linear_one_pair_disk_kernel(unsigned effects, bool cross);
 DiskContactFn linear_wide_disk_kernel(unsigned effects, bool cross);
-// Its disk-wall kernels likewise (the wide one for the variants without energy
-// bookkeeping, the one-pair kernel for the others).
+// Its disk-wall kernels likewise.
 WallContactFn linear_one_pair_wall_kernel(unsigned effects);
 WallContactFn linear_wide_wall_kernel(unsigned effects);
 const ContactModel& hertz_mindlin_model();

@@ -21,12 +21,7 @@ constexpr auto kWideDisk = kernel_table<WideDiskContact, kContactEffectBits + 1>
 
 template <unsigned E>
 struct WideWallContact {
-    static void run(const WallContactArgs& a) {
-        if constexpr (has(E, kTrackEnergy))
-            kernels::WallContact<LinearLaw, E>::run(a);
-        else
-            avx512::linear_wall_contacts<LinearLaw, E>(a);
-    }
+    static void run(const WallContactArgs& a) { avx512::linear_wall_contacts<LinearLaw, E>(a); }
 };
 constexpr auto kWideWall = kernel_table<WideWallContact, kContactEffectBits>();
 

@@ -1,6 +1,5 @@
-// The linear model's disk-wall kernel eight pairs at a time with AVX-512, for
-// the variants without energy bookkeeping (core/model_linear_avx512.cpp picks
-// it; with the bookkeeping the one-pair kernel runs, to the same bits).
+// The linear model's disk-wall kernel eight pairs at a time with AVX-512
+// (core/model_linear_avx512.cpp picks it).
 //
 // The one-pair kernel (core/contact_kernel_impl.hpp, WallContact) waits per
 // pair on two divisions and two square roots (the closest point of the wall,
@@ -17,7 +16,8 @@
 // one-pair kernel's source at -O3 (read off its assembly; the closest point's
 // a + s (b - a), for one, is not fused), and the loads are added pair after
 // pair in list order, so the results are the same to the last bit
-// (tests/core/test_contact_avx512.cpp).
+// (tests/core/test_contact_avx512.cpp). The energy terms are summed in eight
+// lanes: the same to round-off (they enter no state).
 #pragma once
 
 #if defined(__AVX512F__)
@@ -29,8 +29,10 @@ namespace grainlab::avx512 {
 
 template <typename Law, unsigned E>
 void linear_wall_contacts(const WallContactArgs& a) {
-    static_assert(!has(E, kTrackEnergy), "with the energy bookkeeping the one-pair kernel runs");
     constexpr bool kFric = has(E, kFriction), kVisc = has(E, kViscous), kRoll = has(E, kRolling);
+    constexpr bool kEnergy = has(E, kTrackEnergy);
+    EnergyLanes energy;
+    double* dashpot = a.pairs->dashpot.data();
     using OnePair = kernels::WallContact<Law, E>;
     const DiskKin* kin = a.kin;
     Load* load = a.load;
@@ -47,7 +49,13 @@ void linear_wall_contacts(const WallContactArgs& a) {
     const __m512d dt = _mm512_set1_pd(a.dt), coincident = _mm512_set1_pd(kCoincidentFraction);
     const __m512d joint_tolerance = _mm512_set1_pd(1e-18);   // duplicate_at_joint's
 
-    alignas(64) double out_fx[8], out_fy[8], out_s[8], out_arm[8], out_m[8], out_kn[8], out_moment[8];
+    alignas(64) double out_fx[8], out_fy[8], out_wx[8], out_wy[8], out_s[8], out_arm[8], out_m[8], out_kn[8],
+        out_moment[8];
+    // With friction, dashpots and the bookkeeping (the dashpot force then has
+    // uses of its own) GCC rounds c vn before adding it, and forms the force
+    // twice: the disk's load with the normal product fused, the wall's with the
+    // shear product fused.
+    constexpr bool kTwoForces = kFric && kVisc && kEnergy;
     alignas(64) std::uint64_t rows[8];
 
     for (std::size_t r0 = a.begin; r0 < a.end;) {
@@ -132,30 +140,63 @@ void linear_wall_contacts(const WallContactArgs& a) {
             const __m512d kn = coefficient(kKn);
             const __m512d fe = _mm512_mul_pd(kn, overlap);
             __m512d neg_fn = _mm512_xor_pd(fe, _mm512_set1_pd(-0.0));
+            if constexpr (kEnergy)
+                energy.elastic = _mm512_mask_add_pd(energy.elastic, touch, energy.elastic,
+                                                    _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(half, fe), fe),
+                                                                  coefficient(kInvKn)));
             if constexpr (kVisc) {
                 const __m512d c = dashpot_c ? _mm512_maskz_loadu_pd(live, dashpot_c + k)
                                             : _mm512_mul_pd(_mm512_add_pd(coefficient(kDamping), coefficient(kDamping)),
                                                             _mm512_sqrt_pd(_mm512_mul_pd(D[6], kn)));
                 const __m512d vn = _mm512_fmadd_pd(vx, nx, _mm512_mul_pd(vy, ny));
-                neg_fn = _mm512_fnmsub_pd(c, vn, fe);   // -(c vn + fe)
+                neg_fn = kTwoForces ? _mm512_xor_pd(_mm512_add_pd(fe, _mm512_mul_round_pd(c, vn, _MM_FROUND_CUR_DIRECTION)),
+                                                    _mm512_set1_pd(-0.0))
+                                    : _mm512_fnmsub_pd(c, vn, fe);   // -(c vn + fe)
+                if constexpr (kEnergy) {
+                    // The dashpot's work by the trapezoid rule; a contact that ended in
+                    // the last step books its last force along the line to the wall's
+                    // closest point, moving with the wall (the one-pair kernel's terms).
+                    const __m512d f = _mm512_mul_pd(c, vn);
+                    const __m512d last = _mm512_maskz_loadu_pd(live, dashpot + k);
+                    const __m512d hdt = _mm512_mul_pd(half, dt);
+                    energy.viscous = _mm512_mask_add_pd(energy.viscous, touch, energy.viscous,
+                                                        _mm512_mul_pd(_mm512_mul_pd(hdt, vn), _mm512_add_pd(last, f)));
+                    const __mmask8 ended = _mm512_mask_cmp_pd_mask(
+                        _mm512_mask_cmp_pd_mask(static_cast<__mmask8>(live & ~touch), d2, zero, _CMP_GT_OQ), last,
+                        zero, _CMP_NEQ_UQ);
+                    if (ended) {
+                        const __m512d qrx = _mm512_sub_pd(qx, pivx), qry = _mm512_sub_pd(qy, pivy);
+                        const __m512d ux = _mm512_sub_pd(D[2], _mm512_fnmadd_pd(om, qry, mvx));
+                        const __m512d uy = _mm512_sub_pd(D[3], _mm512_fmadd_pd(om, qrx, mvy));
+                        const __m512d along = _mm512_div_pd(_mm512_fmadd_pd(ux, dx, _mm512_mul_pd(uy, dy)), d);
+                        energy.viscous = _mm512_mask_add_pd(energy.viscous, ended, energy.viscous,
+                                                            _mm512_mul_pd(_mm512_mul_pd(hdt, along), last));
+                    }
+                    _mm512_mask_storeu_pd(dashpot + k, live, _mm512_maskz_mov_pd(touch, f));
+                }
             }
-            __m512d fx, fy, sh = zero;
+            __m512d fx, fy, wx, wy, sh = zero;
             if constexpr (kFric) {
                 const __m512d ks = coefficient(kKs);
                 __m512d vt = _mm512_fnmadd_pd(vx, ny, _mm512_mul_pd(vy, nx));
                 vt = _mm512_fmadd_pd(D[4], arm, vt);
                 const __m512d old = _mm512_maskz_loadu_pd(live, shear + k);
-                __m512d unused = zero;
-                sh = capped_spring<false>(old, ks, vt, dt, _mm512_mul_pd(fe, coefficient(kMu)), touch, zero, unused,
-                                          unused);
+                sh = capped_spring<kEnergy>(old, ks, vt, dt, _mm512_mul_pd(fe, coefficient(kMu)), touch,
+                                            kEnergy ? coefficient(kInvKs) : zero, energy.slip, energy.elastic);
                 _mm512_mask_storeu_pd(shear + k, live, sh);
                 // Here GCC fuses the shear's product, not the normal one (the disk-disk
                 // kernel's is the other way round).
-                fx = _mm512_fnmadd_pd(sh, ny, _mm512_mul_pd(neg_fn, nx));
-                fy = _mm512_fmadd_pd(sh, nx, _mm512_mul_pd(neg_fn, ny));
+                wx = _mm512_fnmadd_pd(sh, ny, _mm512_mul_pd(neg_fn, nx));
+                wy = _mm512_fmadd_pd(sh, nx, _mm512_mul_pd(neg_fn, ny));
+                if constexpr (kTwoForces) {
+                    fx = _mm512_fmsub_pd(neg_fn, nx, _mm512_mul_pd(sh, ny));
+                    fy = _mm512_fmadd_pd(neg_fn, ny, _mm512_mul_pd(sh, nx));
+                } else {
+                    fx = wx, fy = wy;
+                }
             } else {
-                fx = _mm512_mul_pd(neg_fn, nx);
-                fy = _mm512_mul_pd(neg_fn, ny);
+                fx = wx = _mm512_mul_pd(neg_fn, nx);
+                fy = wy = _mm512_mul_pd(neg_fn, ny);
             }
             if constexpr (kRoll) {
                 // Against a wall R_r is the disk's radius, the rotation relative to the wall's.
@@ -164,15 +205,17 @@ void linear_wall_contacts(const WallContactArgs& a) {
                                                         _mm512_mul_pd(_mm512_mul_pd(coefficient(kKs), r), r), kr_set);
                 const __m512d cap = _mm512_mul_pd(_mm512_mul_pd(coefficient(kMuR), r), fe);
                 const __m512d old = _mm512_maskz_loadu_pd(live, rolling + k);
-                __m512d unused = zero;
-                const __m512d m =
-                    capped_spring<false>(old, kr, _mm512_sub_pd(D[4], om), dt, cap, touch, zero, unused, unused);
+                const __m512d m = capped_spring<kEnergy>(old, kr, _mm512_sub_pd(D[4], om), dt, cap, touch,
+                                                         kEnergy ? _mm512_div_pd(one, kr) : zero, energy.roll,
+                                                         energy.elastic);
                 _mm512_mask_storeu_pd(rolling + k, live, m);
                 _mm512_store_pd(out_m, m);
             }
             _mm512_mask_storeu_pd(normal + k, live, _mm512_maskz_mov_pd(touch, fe));
             _mm512_store_pd(out_fx, fx);
             _mm512_store_pd(out_fy, fy);
+            _mm512_store_pd(out_wx, wx);
+            _mm512_store_pd(out_wy, wy);
             _mm512_store_pd(out_s, sh);
             _mm512_store_pd(out_arm, arm);
             _mm512_store_pd(out_kn, kn);
@@ -186,14 +229,20 @@ void linear_wall_contacts(const WallContactArgs& a) {
                 if constexpr (kRoll) ld.t += out_m[q];
                 ld.fx += out_fx[q];
                 ld.fy += out_fy[q];
-                on_wall.force.x -= out_fx[q];
-                on_wall.force.y -= out_fy[q];
+                on_wall.force.x -= out_wx[q];
+                on_wall.force.y -= out_wy[q];
                 ++on_wall.contacts;
                 on_wall.contact_stiffness += out_kn[q];
                 on_wall.moment -= out_moment[q];
             }
         }
         r0 = r1;
+    }
+    if constexpr (kEnergy) {
+        a.energy->elastic += _mm512_reduce_add_pd(energy.elastic);
+        a.energy->friction += _mm512_reduce_add_pd(energy.slip);
+        a.energy->viscous_damping += _mm512_reduce_add_pd(energy.viscous);
+        a.energy->rolling += _mm512_reduce_add_pd(energy.roll);
     }
 }
 

@@ -298,7 +298,7 @@ WallBed make_wall_bed(unsigned materials, unsigned seed) {
     for (std::size_t k = 0; k < b.pairs.size(); ++k) {
         b.pairs.shear.push_back(1e5 * (u(rng) - 0.5));
         b.pairs.rolling.push_back(10.0 * (u(rng) - 0.5));
-        b.pairs.dashpot.push_back(0.0);
+        b.pairs.dashpot.push_back(k % 3 == 0 ? 0.0 : 10.0 * (u(rng) - 0.5));   // some ended contacts book it
         b.pairs.normal.push_back(0.0);
     }
     b.coeff = make_bed(materials, seed).coeff;
@@ -308,14 +308,14 @@ WallBed make_wall_bed(unsigned materials, unsigned seed) {
 struct WallResult {
     std::vector<Load> load;
     std::vector<WallLoad> on_walls;
-    std::vector<double> shear, rolling, normal;
+    std::vector<double> shear, rolling, normal, dashpot;
+    EnergyStep energy;
 };
 
 WallResult run_walls(WallContactFn kernel, WallBed b, std::size_t begin, std::size_t end) {
     WallResult r;
     r.on_walls.assign(b.walls.size(), WallLoad{});
-    EnergyStep energy;
-    WallContactArgs a = bed_args<WallContactArgs>(b, r.load, &energy);
+    WallContactArgs a = bed_args<WallContactArgs>(b, r.load, &r.energy);
     a.pairs = &b.pairs;
     a.begin = begin;
     a.end = end;
@@ -325,6 +325,7 @@ WallResult run_walls(WallContactFn kernel, WallBed b, std::size_t begin, std::si
     r.shear = b.pairs.shear;
     r.rolling = b.pairs.rolling;
     r.normal = b.pairs.normal;
+    r.dashpot = b.pairs.dashpot;
     return r;
 }
 
@@ -333,7 +334,7 @@ TEST(ContactAvx512, WallPairsEightAtATimeGiveTheOnePairKernelsBits) {
     GTEST_SKIP() << "built without AVX-512: the linear model runs its one-pair kernel";
 #endif
     const ContactModel& linear = linear_model();
-    int compared = 0;
+    int compared = 0, energies = 0;
     for (unsigned materials : {1u, 3u})
         for (unsigned seed : {1u, 2u}) {
             const WallBed bed = make_wall_bed(materials, seed);
@@ -368,6 +369,19 @@ TEST(ContactAvx512, WallPairsEightAtATimeGiveTheOnePairKernelsBits) {
                             EXPECT_EQ(difference(xs, ys), "") << "wall " << w << ", " << what;
                             EXPECT_EQ(x.contacts, y.contacts) << "wall " << w << ", " << what;
                         }
+                        if (has(effects, kTrackEnergy)) {
+                            EXPECT_EQ(difference(wide.dashpot, one.dashpot), "") << "dashpot history, " << what;
+                            auto near = [&](double x, double y, const char* name) {
+                                EXPECT_NEAR(x, y, 1e-12 * std::max(std::fabs(y), 1e-30)) << name << ", " << what;
+                            };
+                            near(wide.energy.elastic, one.energy.elastic, "elastic energy");
+                            near(wide.energy.friction, one.energy.friction, "slip work");
+                            near(wide.energy.viscous_damping, one.energy.viscous_damping, "dashpot work");
+                            near(wide.energy.rolling, one.energy.rolling, "rolling work");
+                            energies += one.energy.elastic != 0.0 && (!has(effects, kFriction) || one.energy.friction != 0.0) &&
+                                        (!has(effects, kViscous) || one.energy.viscous_damping != 0.0) &&
+                                        (!has(effects, kRolling) || one.energy.rolling != 0.0);
+                        }
                         ++compared;
                     }
                     if (effects == 0 && lo == 0)
@@ -378,6 +392,7 @@ TEST(ContactAvx512, WallPairsEightAtATimeGiveTheOnePairKernelsBits) {
             EXPECT_LT(touching, int(n - n / 10)) << "touching pairs of " << n;
         }
     EXPECT_EQ(compared, 2 * 2 * 2 * 16 * 2);
+    EXPECT_EQ(energies, 2 * 2 * 2 * 8 * 2);   // every bookkeeping variant booked each of its terms
 }
 
 }  // namespace
