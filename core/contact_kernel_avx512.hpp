@@ -55,6 +55,18 @@ struct EnergyLanes {
         return _mm512_mul_pd(_mm512_mul_pd(_mm512_fmadd_pd(sign, old, cap), excess),
                              _mm512_mul_pd(_mm512_set1_pd(0.5), inv_k));
     }
+    // The normal spring's energy fe^2 / (2 kn) where the pair touches.
+    void add_spring(__mmask8 touch, __m512d fe, __m512d inv_kn) {
+        elastic = _mm512_mask_add_pd(elastic, touch, elastic,
+                                     _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(0.5), fe), fe), inv_kn));
+    }
+    // The lanes' sums into a kernel call's energies.
+    void book(EnergyStep* e) const {
+        e->elastic += _mm512_reduce_add_pd(elastic);
+        e->friction += _mm512_reduce_add_pd(slip);
+        e->viscous_damping += _mm512_reduce_add_pd(viscous);
+        e->rolling += _mm512_reduce_add_pd(roll);
+    }
 };
 
 // A body's material index in each lane, from the last field of its transposed
@@ -187,10 +199,7 @@ void linear_disk_contacts(const DiskContactArgs& a) {
             const __m512d kn = coefficient(kKn);
             const __m512d fe = _mm512_mul_pd(kn, overlap);
             __m512d neg_fn = _mm512_xor_pd(fe, sign_bit);
-            if constexpr (kEnergy)
-                energy.elastic = _mm512_mask_add_pd(energy.elastic, touch, energy.elastic,
-                                                    _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(half, fe), fe),
-                                                                  coefficient(kInvKn)));
+            if constexpr (kEnergy) energy.add_spring(touch, fe, coefficient(kInvKn));
             if constexpr (kVisc) {
                 __m512d c;
                 if (dashpot_c) {
@@ -316,12 +325,7 @@ void linear_disk_contacts(const DiskContactArgs& a) {
         }
     }
     if (held_row != kNone) load[held_row] = {hx, hy, ht};
-    if constexpr (kEnergy) {
-        a.energy->elastic += _mm512_reduce_add_pd(energy.elastic);
-        a.energy->friction += _mm512_reduce_add_pd(energy.slip);
-        a.energy->viscous_damping += _mm512_reduce_add_pd(energy.viscous);
-        a.energy->rolling += _mm512_reduce_add_pd(energy.roll);
-    }
+    if constexpr (kEnergy) energy.book(a.energy);
 }
 
 }  // namespace grainlab::avx512

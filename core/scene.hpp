@@ -299,7 +299,8 @@ private:
     // lists are stored in, where their groups begin (disk pairs: cross, own
     // per part; wall pairs: one per part), and the deferred loads of the cross
     // pairs: part a's from slot cross_begin_[a] on, and the slots each part
-    // receives, deferred_to_[deferred_into_[b], deferred_into_[b + 1]);
+    // receives, deferred_to_[deferred_into_[b], deferred_into_[b + 1]) (by row,
+    // each row's in slot order);
     // touching_[b]: bit a set if a pair of part a touches a body of part b.
     PairOrder pair_order_;
     GroupBounds<DiskPair> disk_groups_{};

@@ -239,6 +239,12 @@ void Scene::bound_groups() {
     for_each_slot([&](unsigned, std::uint32_t j, std::uint32_t slot) {
         deferred_to_[start[pair_order_.part(j)]++] = {j, slot};
     });
+    // Within a part by row, for its row blocks; each row's loads stay in slot
+    // order (the sum apply_deferred forms per row is that of before).
+    for (unsigned b = 0; b < kParts; ++b)
+        std::stable_sort(deferred_to_.begin() + std::ptrdiff_t(deferred_into_[b]),
+                         deferred_to_.begin() + std::ptrdiff_t(deferred_into_[b + 1]),
+                         [](const DeferredLoad& x, const DeferredLoad& y) { return x.row < y.row; });
     bound_row_blocks();
     for (auto& loads : wall_loads_) loads.resize(walls_.size());
     cache_dashpot_coefficients();
@@ -246,12 +252,6 @@ void Scene::bound_groups() {
 }
 
 void Scene::bound_row_blocks() {
-    // Each row's deferred loads stay in slot order (the sum apply_deferred forms
-    // per row is that of before), the rows in order.
-    for (unsigned b = 0; b < kParts; ++b)
-        std::stable_sort(deferred_to_.begin() + std::ptrdiff_t(deferred_into_[b]),
-                         deferred_to_.begin() + std::ptrdiff_t(deferred_into_[b + 1]),
-                         [](const DeferredLoad& x, const DeferredLoad& y) { return x.row < y.row; });
     row_blocks_.clear();
     wall_ranges_.clear();
     const std::vector<DiskPair>& dp = disk_pairs_.pairs;

@@ -140,10 +140,7 @@ void linear_wall_contacts(const WallContactArgs& a) {
             const __m512d kn = coefficient(kKn);
             const __m512d fe = _mm512_mul_pd(kn, overlap);
             __m512d neg_fn = _mm512_xor_pd(fe, _mm512_set1_pd(-0.0));
-            if constexpr (kEnergy)
-                energy.elastic = _mm512_mask_add_pd(energy.elastic, touch, energy.elastic,
-                                                    _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(half, fe), fe),
-                                                                  coefficient(kInvKn)));
+            if constexpr (kEnergy) energy.add_spring(touch, fe, coefficient(kInvKn));
             if constexpr (kVisc) {
                 const __m512d c = dashpot_c ? _mm512_maskz_loadu_pd(live, dashpot_c + k)
                                             : _mm512_mul_pd(_mm512_add_pd(coefficient(kDamping), coefficient(kDamping)),
@@ -238,12 +235,7 @@ void linear_wall_contacts(const WallContactArgs& a) {
         }
         r0 = r1;
     }
-    if constexpr (kEnergy) {
-        a.energy->elastic += _mm512_reduce_add_pd(energy.elastic);
-        a.energy->friction += _mm512_reduce_add_pd(energy.slip);
-        a.energy->viscous_damping += _mm512_reduce_add_pd(energy.viscous);
-        a.energy->rolling += _mm512_reduce_add_pd(energy.roll);
-    }
+    if constexpr (kEnergy) energy.book(a.energy);
 }
 
 }  // namespace grainlab::avx512

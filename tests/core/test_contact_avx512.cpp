@@ -167,6 +167,21 @@ std::string difference(const std::vector<T>& x, const std::vector<T>& y) {
     return "";
 }
 
+// The wide kernel's energy terms against the one-pair kernel's: sums of a few
+// hundred terms in another order, so within 1e-12 of the one-pair sum. True
+// when every term the effects book was booked at all (nonzero).
+bool same_energies(const EnergyStep& wide, const EnergyStep& one, unsigned effects, const std::string& what) {
+    auto near = [&](double x, double y, const char* name) {
+        EXPECT_NEAR(x, y, 1e-12 * std::max(std::fabs(y), 1e-30)) << name << ", " << what;
+    };
+    near(wide.elastic, one.elastic, "elastic energy");
+    near(wide.friction, one.friction, "slip work");
+    near(wide.viscous_damping, one.viscous_damping, "dashpot work");
+    near(wide.rolling, one.rolling, "rolling work");
+    return one.elastic != 0.0 && (!has(effects, kFriction) || one.friction != 0.0) &&
+           (!has(effects, kViscous) || one.viscous_damping != 0.0) && (!has(effects, kRolling) || one.rolling != 0.0);
+}
+
 TEST(ContactAvx512, EightPairsAtATimeGiveTheOnePairKernelsBits) {
 #if !defined(__AVX512F__)
     GTEST_SKIP() << "built without AVX-512: the linear model runs its one-pair kernel";
@@ -208,17 +223,8 @@ TEST(ContactAvx512, EightPairsAtATimeGiveTheOnePairKernelsBits) {
                             << "deferred loads, cached dashpots, " << what;
                         if (has(effects, kTrackEnergy)) {
                             EXPECT_EQ(difference(wide.dashpot, one.dashpot), "") << "dashpot history, " << what;
-                            // Sums of a few hundred terms in another order: 1e-13 of the largest term's scale.
-                            auto near = [&](double x, double y, const char* name) {
-                                EXPECT_NEAR(x, y, 1e-12 * std::max(std::fabs(y), 1e-30)) << name << ", " << what;
-                            };
-                            near(wide.energy.elastic, one.energy.elastic, "elastic energy");
-                            near(wide.energy.friction, one.energy.friction, "slip work");
-                            near(wide.energy.viscous_damping, one.energy.viscous_damping, "dashpot work");
-                            near(wide.energy.rolling, one.energy.rolling, "rolling work");
-                            energies += one.energy.friction != 0.0 && one.energy.elastic != 0.0 &&
-                                        (!has(effects, kViscous) || one.energy.viscous_damping != 0.0) &&
-                                        (!has(effects, kRolling) || one.energy.rolling != 0.0);
+                            energies += same_energies(wide.energy, one.energy, effects, what) &&
+                                        one.energy.friction != 0.0;
                         }
                         ++compared;
                         if (effects == 0 && !cross && lo == 0)
@@ -371,16 +377,7 @@ TEST(ContactAvx512, WallPairsEightAtATimeGiveTheOnePairKernelsBits) {
                         }
                         if (has(effects, kTrackEnergy)) {
                             EXPECT_EQ(difference(wide.dashpot, one.dashpot), "") << "dashpot history, " << what;
-                            auto near = [&](double x, double y, const char* name) {
-                                EXPECT_NEAR(x, y, 1e-12 * std::max(std::fabs(y), 1e-30)) << name << ", " << what;
-                            };
-                            near(wide.energy.elastic, one.energy.elastic, "elastic energy");
-                            near(wide.energy.friction, one.energy.friction, "slip work");
-                            near(wide.energy.viscous_damping, one.energy.viscous_damping, "dashpot work");
-                            near(wide.energy.rolling, one.energy.rolling, "rolling work");
-                            energies += one.energy.elastic != 0.0 && (!has(effects, kFriction) || one.energy.friction != 0.0) &&
-                                        (!has(effects, kViscous) || one.energy.viscous_damping != 0.0) &&
-                                        (!has(effects, kRolling) || one.energy.rolling != 0.0);
+                            energies += same_energies(wide.energy, one.energy, effects, what);
                         }
                         ++compared;
                     }
