@@ -139,7 +139,7 @@ void linear_disk_contacts(const DiskContactArgs& a) {
     alignas(64) double out_fx[kChunk], out_fy[kChunk], out_s[kChunk], out_ai[kChunk], out_aj[kChunk],
         out_m[kChunk];
     std::uint8_t out_touch[kChunk / 8];   // per block of eight pairs, lane q in bit q
-    alignas(64) std::uint64_t ij[8];
+    DiskPair last_block[8];
     // The load of one body, held in registers over its consecutive pairs.
     constexpr std::uint32_t kNone = 0xffffffffu;
     std::uint32_t held_row = kNone;
@@ -151,12 +151,15 @@ void linear_disk_contacts(const DiskContactArgs& a) {
             const std::size_t k = c0 + q0;
             const unsigned lanes = static_cast<unsigned>(std::min<std::size_t>(8, n - q0));
             const __mmask8 live = static_cast<__mmask8>((1u << lanes) - 1);
-            // Dead lanes of the last block repeat its first pair: they read only rows
+            // The rows straight from the pair list (read from a vector register,
+            // the sixteen indices cost about three times the instructions). Dead
+            // lanes of the last block repeat its first pair: they read only rows
             // this part's pairs read (another part's rows may be advancing meanwhile).
-            std::uint64_t first;
-            std::memcpy(&first, pairs + k, sizeof first);
-            _mm512_store_si512(ij, _mm512_mask_loadu_epi64(_mm512_set1_epi64(static_cast<long long>(first)), live,
-                                                           pairs + k));
+            const DiskPair* rows = pairs + k;
+            if (lanes < 8) {
+                for (unsigned q = 0; q < 8; ++q) last_block[q] = pairs[k + (q < lanes ? q : 0)];
+                rows = last_block;
+            }
             for (unsigned q = 0; fetch_ahead && q < 8; ++q) {
                 // The second bodies of the pairs ahead, into the cache (the first
                 // bodies come in row order; the hardware prefetcher follows them).
@@ -168,8 +171,8 @@ void linear_disk_contacts(const DiskContactArgs& a) {
             }
             __m512d A[8], B[8];
             for (unsigned q = 0; q < 8; ++q) {
-                A[q] = _mm512_load_pd(&kin[ij[q] & 0xffffffffu].x);
-                B[q] = _mm512_load_pd(&kin[ij[q] >> 32].x);
+                A[q] = _mm512_load_pd(&kin[rows[q].i].x);
+                B[q] = _mm512_load_pd(&kin[rows[q].j].x);
             }
             transpose8(A);   // x, y, vx, vy, w, r, m, (mat, fixity)
             transpose8(B);
