@@ -23,32 +23,34 @@
 
 namespace grainlab::avx512 {
 
-// Rows to columns of an 8 x 8 block of doubles (its own inverse).
+// Rows to columns of an 8 x 8 block of doubles (its own inverse). Every
+// shuffle takes its lanes by an immediate and writes a register of its own
+// (the two-source permutes by an index register overwrite a source, so each
+// input used twice cost a copy: 15 register moves per block).
 inline void transpose8(__m512d r[8]) {
+    // t[2k], t[2k+1]: the even and odd columns of rows 2k, 2k+1, paired in each 128-bit lane.
     __m512d t[8], u[8];
     for (int k = 0; k < 4; ++k) {
         t[2 * k] = _mm512_unpacklo_pd(r[2 * k], r[2 * k + 1]);
         t[2 * k + 1] = _mm512_unpackhi_pd(r[2 * k], r[2 * k + 1]);
     }
-    const __m512i lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
-    const __m512i hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
-    for (int k = 0; k < 2; ++k) {
-        u[4 * k + 0] = _mm512_permutex2var_pd(t[4 * k + 0], lo, t[4 * k + 2]);
-        u[4 * k + 1] = _mm512_permutex2var_pd(t[4 * k + 0], hi, t[4 * k + 2]);
-        u[4 * k + 2] = _mm512_permutex2var_pd(t[4 * k + 1], lo, t[4 * k + 3]);
-        u[4 * k + 3] = _mm512_permutex2var_pd(t[4 * k + 1], hi, t[4 * k + 3]);
+    // Lanes (0, 2) and (1, 3) of rows 0-3 and 4-7: u[0] = columns 0|4 of rows
+    // 0-3 (by row pairs: c0 r01, c4 r01, c0 r23, c4 r23), u[1] = 2|6, u[2] = 1|5, u[3] = 3|7.
+    constexpr int kLanes02 = 0x88, kLanes13 = 0xdd;   // (0, 2 | 0, 2) and (1, 3 | 1, 3)
+    for (int h = 0; h < 2; ++h) {
+        u[4 * h + 0] = _mm512_shuffle_f64x2(t[4 * h + 0], t[4 * h + 2], kLanes02);
+        u[4 * h + 1] = _mm512_shuffle_f64x2(t[4 * h + 0], t[4 * h + 2], kLanes13);
+        u[4 * h + 2] = _mm512_shuffle_f64x2(t[4 * h + 1], t[4 * h + 3], kLanes02);
+        u[4 * h + 3] = _mm512_shuffle_f64x2(t[4 * h + 1], t[4 * h + 3], kLanes13);
     }
-    const __m512i first = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0);
-    const __m512i second = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
-    // u[0]: columns 0|4 of rows 0-3, u[1]: 2|6, u[2]: 1|5, u[3]: 3|7; u[4..7] the same for rows 4-7.
-    r[0] = _mm512_permutex2var_pd(u[0], first, u[4]);
-    r[4] = _mm512_permutex2var_pd(u[0], second, u[4]);
-    r[2] = _mm512_permutex2var_pd(u[1], first, u[5]);
-    r[6] = _mm512_permutex2var_pd(u[1], second, u[5]);
-    r[1] = _mm512_permutex2var_pd(u[2], first, u[6]);
-    r[5] = _mm512_permutex2var_pd(u[2], second, u[6]);
-    r[3] = _mm512_permutex2var_pd(u[3], first, u[7]);
-    r[7] = _mm512_permutex2var_pd(u[3], second, u[7]);
+    r[0] = _mm512_shuffle_f64x2(u[0], u[4], kLanes02);
+    r[4] = _mm512_shuffle_f64x2(u[0], u[4], kLanes13);
+    r[2] = _mm512_shuffle_f64x2(u[1], u[5], kLanes02);
+    r[6] = _mm512_shuffle_f64x2(u[1], u[5], kLanes13);
+    r[1] = _mm512_shuffle_f64x2(u[2], u[6], kLanes02);
+    r[5] = _mm512_shuffle_f64x2(u[2], u[6], kLanes13);
+    r[3] = _mm512_shuffle_f64x2(u[3], u[7], kLanes02);
+    r[7] = _mm512_shuffle_f64x2(u[3], u[7], kLanes13);
 }
 
 inline __m512d pick(__m512d a, __m512i index, __m512d b) { return _mm512_permutex2var_pd(a, index, b); }
