@@ -357,7 +357,14 @@ double Scene::contact_stage(PartEnergies& e, DiskContactFn disk, DiskContactFn c
     const bool fuse = fused_advance_ && team_.active() == 1;
     auto job = [&](unsigned task) {
         if (task >= kParts) {
-            const unsigned b = task - kParts;
+            // Each thread's block of these tasks (core/thread_team.cpp) runs its parts
+            // last to first: a part waits for the lower parts it touches, and the
+            // lowest parts of a block touch the block before it, whose thread is
+            // the last to finish them.
+            const unsigned l = task - kParts, threads = team_.active();
+            unsigned k = 0;
+            while ((k + 1) * kParts / threads <= l) ++k;
+            const unsigned b = k * kParts / threads + (k + 1) * kParts / threads - 1 - l;
             const unsigned needed = touching_[b];
             wait_until([&] { return (contacts_done.load(std::memory_order_acquire) & needed) == needed; });
             if (advanced[b]) return;
