@@ -133,6 +133,7 @@ void ThreadTeam::take_tasks(unsigned index) {
                 } catch (...) {
                     std::lock_guard<std::mutex> lock(error_mutex_);
                     if (!error_) error_ = std::current_exception();
+                    failed_.store(true, std::memory_order_relaxed);
                 }
                 finished.store(finished.load(std::memory_order_relaxed) + 1, std::memory_order_release);
                 ++ran;
@@ -155,20 +156,24 @@ void ThreadTeam::run_tasks(TaskFn fn, void* job, unsigned tasks, unsigned phases
     // late worker of that round takes nothing while the job below changes.
     ++round_;
     const unsigned per_phase = tasks / phases, blocks = active();
-    fn_.store(fn, std::memory_order_seq_cst);
-    job_.store(job, std::memory_order_seq_cst);
-    per_phase_.store(per_phase, std::memory_order_seq_cst);
-    phases_.store(phases, std::memory_order_seq_cst);
-    blocks_.store(blocks, std::memory_order_seq_cst);
+    // Plain stores, made visible by the release of the round's number: as
+    // sequentially consistent ones each waited for its cache line to come back
+    // from the core that read it last round, one after another (1.1 us a round
+    // on this host, where a line takes ~0.2 us between the cores; the step of
+    // 5792 disks on two threads is ~50 us). Only the phases in use: a round
+    // reads no other cursor.
+    fn_.store(fn, std::memory_order_relaxed);
+    job_.store(job, std::memory_order_relaxed);
+    per_phase_.store(per_phase, std::memory_order_relaxed);
+    phases_.store(phases, std::memory_order_relaxed);
+    blocks_.store(blocks, std::memory_order_relaxed);
     for (unsigned b = 0; b < blocks; ++b) finished_[b].tasks.store(0, std::memory_order_relaxed);
-    for (unsigned phase = 0; phase < kMaxPhases; ++phase)
-        for (unsigned b = 0; b < blocks; ++b) {
-            const unsigned begin = phase < phases ? b * per_phase / blocks : 0;
-            const unsigned end = phase < phases ? (b + 1) * per_phase / blocks : 0;
-            cursors_[phase * kMaxThreads + b].word.store(cursor_word(round_ & 0xffffffffu, begin, end),
-                                                         std::memory_order_seq_cst);
-        }
-    published_.store(round_, std::memory_order_seq_cst);
+    for (unsigned phase = 0; phase < phases; ++phase)
+        for (unsigned b = 0; b < blocks; ++b)
+            cursors_[phase * kMaxThreads + b].word.store(
+                cursor_word(round_ & 0xffffffffu, b * per_phase / blocks, (b + 1) * per_phase / blocks),
+                std::memory_order_relaxed);
+    published_.store(round_, std::memory_order_release);
     start_.post();
     take_tasks(0);
     wait_until([&] {
@@ -176,10 +181,13 @@ void ThreadTeam::run_tasks(TaskFn fn, void* job, unsigned tasks, unsigned phases
         for (unsigned b = 0; b < blocks; ++b) done += finished_[b].tasks.load(std::memory_order_acquire);
         return done == tasks;
     });
+    // The lock only where a task failed (taking it cost ~0.2 us a round).
+    if (!failed_.load(std::memory_order_acquire)) return;
     std::exception_ptr error;
     {
         std::lock_guard<std::mutex> lock(error_mutex_);
         error = std::exchange(error_, nullptr);
+        failed_.store(false, std::memory_order_relaxed);
     }
     if (error) std::rethrow_exception(error);
 }

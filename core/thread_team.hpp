@@ -125,6 +125,7 @@ private:
     std::uint64_t round_ = 0;   // the caller's
     std::mutex error_mutex_;
     std::exception_ptr error_;
+    std::atomic<bool> failed_{false};   // error_ is set (the caller reads it only then)
 };
 
 }  // namespace grainlab
