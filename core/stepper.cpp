@@ -355,19 +355,37 @@ double Scene::contact_stage(PartEnergies& e, DiskContactFn disk, DiskContactFn c
     // to their own thread, while the others idle (two threads: 9.9 -> 11.5 ns per
     // particle-step at 5792 disks).
     const bool fuse = fused_advance_ && team_.active() == 1;
+    // The parts [first, end) of the thread's block (core/thread_team.cpp) that
+    // holds part p, in either phase.
+    const unsigned threads = team_.active();
+    auto block_of = [&](unsigned p) {
+        unsigned k = 0;
+        while ((k + 1) * kParts / threads <= p) ++k;
+        return std::array<unsigned, 2>{k * kParts / threads, (k + 1) * kParts / threads};
+    };
     auto job = [&](unsigned task) {
         if (task >= kParts) {
-            // Each thread's block of these tasks (core/thread_team.cpp) runs its parts
-            // last to first: a part waits for the lower parts it touches, and the
-            // lowest parts of a block touch the block before it, whose thread is
-            // the last to finish them.
-            const unsigned l = task - kParts, threads = team_.active();
-            unsigned k = 0;
-            while ((k + 1) * kParts / threads <= l) ++k;
-            const unsigned b = k * kParts / threads + (k + 1) * kParts / threads - 1 - l;
+            // Each thread's block of these tasks runs its parts last to first: a part
+            // waits for the lower parts it touches, and the lowest parts of a block
+            // touch the block before it, whose thread is the last to finish them.
+            const auto [first_b, end_b] = block_of(task - kParts);
+            const unsigned b = first_b + end_b - 1 - (task - kParts);
             const unsigned needed = touching_[b];
             wait_until([&] { return (contacts_done.load(std::memory_order_acquire) & needed) == needed; });
             if (advanced[b]) return;
+            // The part this thread advances next (b - 1, in its block) comes into this
+            // core's cache for writing while b advances: its rows that the other
+            // thread's cross pairs read this step are shared with that core, and each
+            // write would first wait for the line to come back from it; and its
+            // deferred loads, which the other thread wrote.
+            if (b > first_b) {
+                const std::uint32_t first = pair_order_.part_begin(b - 1),
+                                    end = std::min<std::uint32_t>(pair_order_.part_begin(b),
+                                                                  static_cast<std::uint32_t>(free_disks_));
+                for (std::uint32_t r = first; r < end; ++r) __builtin_prefetch(&disks_.kin[r], 1);
+                for (std::size_t d = deferred_into_[b - 1]; d < deferred_into_[b]; ++d)
+                    __builtin_prefetch(&deferred_[deferred_to_[d].slot], 0);
+            }
             for (std::size_t m = part_blocks_[b]; m < part_blocks_[b + 1]; ++m) advance_block(b, m);
             return;
         }
@@ -377,6 +395,13 @@ double Scene::contact_stage(PartEnergies& e, DiskContactFn disk, DiskContactFn c
         const ContactArgs base{disks_.kin.data(), disks_.load.data(), materials_.pairs.data(),
                                static_cast<unsigned>(materials_.size()), dt_, &e[a]};
         const std::size_t cross_begin = disk_groups_[2 * a], own_begin = disk_groups_[2 * a + 1];
+        // With more than one thread, the second bodies of the next part's cross
+        // pairs (a + 1, in this thread's block) come into this core's cache while
+        // a's contacts run: those in the other thread's parts were last written by
+        // that core.
+        if (threads > 1 && a + 1 < block_of(a)[1])
+            for (std::size_t k = disk_groups_[2 * a + 2]; k < disk_groups_[2 * a + 3]; ++k)
+                __builtin_prefetch(&disks_.kin[disk_pairs_.pairs[k].j], 0);
         if (own_begin > cross_begin)
             cross(DiskContactArgs{base, &disk_pairs_, cross_begin, own_begin, deferred_.data() + cross_begin_[a]});
         std::vector<WallLoad>& loads = wall_loads_[a];
