@@ -355,14 +355,9 @@ double Scene::contact_stage(PartEnergies& e, DiskContactFn disk, DiskContactFn c
     // to their own thread, while the others idle (two threads: 9.9 -> 11.5 ns per
     // particle-step at 5792 disks).
     const bool fuse = fused_advance_ && team_.active() == 1;
-    // The parts [first, end) of the thread's block (core/thread_team.cpp) that
-    // holds part p, in either phase.
+    // The parts [first, end) of the thread's block that holds part p, in either phase.
     const unsigned threads = team_.active();
-    auto block_of = [&](unsigned p) {
-        unsigned k = 0;
-        while ((k + 1) * kParts / threads <= p) ++k;
-        return std::array<unsigned, 2>{k * kParts / threads, (k + 1) * kParts / threads};
-    };
+    auto block_of = [&](unsigned p) { return ThreadTeam::block_holding(p, kParts, threads); };
     auto job = [&](unsigned task) {
         if (task >= kParts) {
             // Each thread's block of these tasks runs its parts last to first: a part

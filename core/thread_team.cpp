@@ -169,10 +169,11 @@ void ThreadTeam::run_tasks(TaskFn fn, void* job, unsigned tasks, unsigned phases
     blocks_.store(blocks, std::memory_order_relaxed);
     for (unsigned b = 0; b < blocks; ++b) finished_[b].tasks.store(0, std::memory_order_relaxed);
     for (unsigned phase = 0; phase < phases; ++phase)
-        for (unsigned b = 0; b < blocks; ++b)
-            cursors_[phase * kMaxThreads + b].word.store(
-                cursor_word(round_ & 0xffffffffu, b * per_phase / blocks, (b + 1) * per_phase / blocks),
-                std::memory_order_relaxed);
+        for (unsigned b = 0; b < blocks; ++b) {
+            const unsigned begin = block_begin(b, per_phase, blocks), end = block_begin(b + 1, per_phase, blocks);
+            cursors_[phase * kMaxThreads + b].word.store(cursor_word(round_ & 0xffffffffu, begin, end),
+                                                         std::memory_order_relaxed);
+        }
     published_.store(round_, std::memory_order_release);
     start_.post();
     take_tasks(0);

@@ -17,6 +17,7 @@
 // Scene::step, during a long pair-list rebuild).
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -86,6 +87,16 @@ public:
     template <typename Job>
     void run(Job& job, unsigned tasks, unsigned phases = 1) {
         run_tasks([](void* j, unsigned task) { (*static_cast<Job*>(j))(task); }, &job, tasks, phases);
+    }
+    // Where thread k's block of a phase of P tasks among n active threads
+    // begins: k P / n (block k is [block_begin(k), block_begin(k + 1))).
+    static unsigned block_begin(unsigned k, unsigned per_phase, unsigned blocks) { return k * per_phase / blocks; }
+    // The block [begin, end) that holds task p of a phase, for a job that orders
+    // its work by the thread that will take it.
+    static std::array<unsigned, 2> block_holding(unsigned p, unsigned per_phase, unsigned blocks) {
+        unsigned k = 0;
+        while (block_begin(k + 1, per_phase, blocks) <= p) ++k;
+        return {block_begin(k, per_phase, blocks), block_begin(k + 1, per_phase, blocks)};
     }
 
 private:
