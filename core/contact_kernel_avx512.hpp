@@ -160,6 +160,18 @@ void linear_disk_contacts(const DiskContactArgs& a) {
                 for (unsigned q = 0; q < 8; ++q) last_block[q] = pairs[k + (q < lanes ? q : 0)];
                 rows = last_block;
             }
+            if (fetch_ahead) {
+                // The pairs' own arrays, a line a block, well ahead: they stream,
+                // but among a dozen streams the masked loads of the history still
+                // waited on memory (a tenth of the kernel's samples at 1M disks).
+                constexpr std::size_t kAhead = 256;
+                __builtin_prefetch(pairs + k + kAhead, 0);
+                __builtin_prefetch(shear + k + kAhead, 1);
+                __builtin_prefetch(normal + k + kAhead, 1);
+                if (kRoll) __builtin_prefetch(rolling + k + kAhead, 1);
+                if (kVisc && dashpot_c) __builtin_prefetch(dashpot_c + k + kAhead, 0);
+                if (kEnergy) __builtin_prefetch(dashpot + k + kAhead, 1);
+            }
             for (unsigned q = 0; fetch_ahead && q < 8; ++q) {
                 // The second bodies of the pairs ahead, into the cache (the first
                 // bodies come in row order; the hardware prefetcher follows them).

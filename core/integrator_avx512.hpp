@@ -112,6 +112,15 @@ Block advance_disks(DiskKin* __restrict kin, Load* __restrict load, const Vec2* 
     __m512d max_d2 = zero, poison = zero, ke = zero, pe = zero, damp = zero;
     for (std::size_t b = 0; b < n; ++b) {
         const std::size_t k = begin + 8 * b;
+        // The arrays the contact stage does not touch, well ahead (past the
+        // range too: the next range is usually next): at 1M disks their loads
+        // waited on memory for over a third of the loop's samples. A hint only.
+        constexpr std::size_t kAhead = 64;
+        __builtin_prefetch(ref + k + kAhead, 0);
+        __builtin_prefetch(ref + k + kAhead + 4, 0);
+        __builtin_prefetch(angle + k + kAhead, 1);
+        __builtin_prefetch(inv_mass + k + kAhead, 0);
+        __builtin_prefetch(inv_inertia + k + kAhead, 0);
         double* rows = &kin[k].x;
         __m512d r[8];
         for (int q = 0; q < 8; ++q) r[q] = _mm512_load_pd(rows + 8 * q);
