@@ -41,6 +41,8 @@ constexpr std::size_t kChunk = 128;
 // Pair lists longer than this (about 13k disks, whose rows fill a megabyte)
 // have their second bodies fetched ahead.
 constexpr std::size_t kFetchAheadPairs = std::size_t(1) << 15;
+// ... and longer than this (about 400k disks) fetched farther ahead.
+constexpr std::size_t kFarAheadPairs = std::size_t(1) << 20;
 
 // The energy terms of the one-pair kernel's laws (core/contact_laws.hpp),
 // summed in eight lanes: they differ from its sums in round-off (they enter
@@ -131,6 +133,10 @@ void linear_disk_contacts(const DiskContactArgs& a) {
     // (100k disks: 39 -> 33 ns per particle-step; 1M: 54 -> 43) and costs
     // where they sit in it (5792 disks: ~1 ns).
     const bool fetch_ahead = a.pairs->size() > kFetchAheadPairs;
+    // How far ahead: farther where the rows come from memory, not the last
+    // cache (pairs ahead 32 / 64 / 128 / 256: 1M disks 24.6 / 23.5 / 23.2 /
+    // 25.0 ns per particle-step; 100k disks 20.9 at 32, 21.3 at 128).
+    const std::size_t second_ahead = a.pairs->size() > kFarAheadPairs ? 128 : 32;
 
     const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
     const __m512d dt = _mm512_set1_pd(a.dt), coincident = _mm512_set1_pd(kCoincidentFraction);
@@ -175,8 +181,8 @@ void linear_disk_contacts(const DiskContactArgs& a) {
             for (unsigned q = 0; fetch_ahead && q < 8; ++q) {
                 // The second bodies of the pairs ahead, into the cache (the first
                 // bodies come in row order; the hardware prefetcher follows them).
-                if (k + 32 + q < a.end) {
-                    const std::uint32_t ahead = pairs[k + 32 + q].j;
+                if (k + second_ahead + q < a.end) {
+                    const std::uint32_t ahead = pairs[k + second_ahead + q].j;
                     __builtin_prefetch(kin + ahead, 0);
                     __builtin_prefetch(load + ahead, 1);
                 }
