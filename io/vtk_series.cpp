@@ -21,6 +21,7 @@
 #include <vtkExecutive.h>
 #include <vtkFieldData.h>
 #include <vtkIdTypeArray.h>
+#include <vtkObjectFactory.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -347,7 +348,15 @@ VtkSeries::VtkSeries(const std::filesystem::path& directory, std::string base_na
     // The writer computes each array's range with VTK's thread pool: for
     // arrays of this size the pool's start-up and spinning cost more than the
     // work, and it competes with the stepping threads.
-    static const bool sequential = vtkSMPTools::SetBackend("Sequential");
+    // And VTK makes its registry of object factories at the first New(),
+    // unguarded: two series whose writer threads made their first frames at
+    // once each made one, and one leaked (LeakSanitizer, 80 bytes, in one
+    // sanitizer run of lua_output_clash in about fifteen). Made here, on the
+    // thread that declares the series, before any writer thread starts.
+    static const bool sequential = [] {
+        vtkObjectFactory::GetRegisteredFactories();
+        return vtkSMPTools::SetBackend("Sequential");
+    }();
     (void)sequential;
     if (base_.empty() || base_.find('/') != std::string::npos)
         throw std::invalid_argument("VtkSeries: base name must be a non-empty file name, got '" +
