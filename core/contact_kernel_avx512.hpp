@@ -177,11 +177,9 @@ void linear_disk_contacts(const DiskContactArgs& a) {
                 if (kRoll) __builtin_prefetch(rolling + k + kAhead, 1);
                 if (kVisc && dashpot_c) __builtin_prefetch(dashpot_c + k + kAhead, 0);
                 if (kEnergy) __builtin_prefetch(dashpot + k + kAhead, 1);
-            }
-            for (unsigned q = 0; fetch_ahead && q < 8; ++q) {
                 // The second bodies of the pairs ahead, into the cache (the first
                 // bodies come in row order; the hardware prefetcher follows them).
-                if (k + second_ahead + q < a.end) {
+                for (unsigned q = 0; q < 8 && k + second_ahead + q < a.end; ++q) {
                     const std::uint32_t ahead = pairs[k + second_ahead + q].j;
                     __builtin_prefetch(kin + ahead, 0);
                     __builtin_prefetch(load + ahead, 1);
