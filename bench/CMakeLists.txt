@@ -19,3 +19,7 @@ target_link_libraries(bench_threads PRIVATE grainlab_bench_scenes benchmark::ben
 # The automatic step's bound alone.
 add_executable(bench_bound bench_bound.cpp)
 target_link_libraries(bench_bound PRIVATE grainlab_bench_scenes benchmark::benchmark grainlab_warnings)
+
+# The round trip of a cache line between two cores (the host's two-thread mode).
+add_executable(bench_core_latency core_latency.cpp)
+target_link_libraries(bench_core_latency PRIVATE Threads::Threads grainlab_warnings)

@@ -22,6 +22,10 @@
 #   bench/run.sh [Google Benchmark flags, e.g. --benchmark_filter=threads]
 # With flags only the step benchmarks run. Run it on a quiet machine: the
 # ratios compare rows of one run, but a busy second core spoils the 2-thread rows.
+# Each CSV's first line gives the round trip of a cache line between the two
+# cores before and after (bench/round_trip.sh): this kind of shared host is
+# sometimes in a fast mode (90-120 ns) and sometimes in a slow one (300-500 ns),
+# for minutes at a time, and the 2-thread rows follow it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ -x build/bench/bench_step ] && [ -x build/bench/bench_side_by_side ] || tools/build.sh
@@ -30,16 +34,18 @@ start=$(date +%s)
 
 # A Google Benchmark binary's medians of 3 as bench/results/NAME.csv.
 gbench() {   # NAME BINARY [flags]
-  local name=$1 bin=$2 out=bench/results/$1.csv tmp
+  local name=$1 bin=$2 out=bench/results/$1.csv tmp before after
   shift 2
   tmp=$(mktemp)
+  before=$(bench/round_trip.sh)
   # Repetitions interleaved at random: a slow spell of the shared host (it
   # happens, for minutes, +40%) then spreads over the cases instead of one case.
   "$bin" --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
     --benchmark_enable_random_interleaving=true \
     --benchmark_out="$tmp" --benchmark_out_format=csv "$@"
+  after=$(bench/round_trip.sh)
   {
-    echo "# cpu: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc --all) cores; $(date -u +%Y-%m-%d); load average before $(cut -d' ' -f1-3 /proc/loadavg)"
+    echo "# cpu: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc --all) cores; $(date -u +%Y-%m-%d); load average before $(cut -d' ' -f1-3 /proc/loadavg); core-to-core round trip $before ns before, $after ns after"
     sed -n '/^name,/,$p' "$tmp"
   } > "$out"
   rm -f "$tmp"

@@ -7,7 +7,13 @@ Medians from step.csv and threads.csv (Google Benchmark); best of 3 from
 side_by_side.csv. A CSV that is missing leaves its rows out."""
 import csv
 import os
+import re
 import sys
+
+# A round trip of a cache line between the two cores above this: the host's
+# slow two-core mode (300-500 ns on this kind of machine; 90-120 ns in the
+# fast one), in which two threads gain less (README, Performance).
+SLOW_ROUND_TRIP_NS = 200
 
 
 def read(path):
@@ -17,6 +23,24 @@ def read(path):
     with open(path) as f:
         first = f.readline().strip()
         return first, list(csv.DictReader(f))
+
+
+def mode(first_line):
+    """The host's two-core mode during a run (bench/round_trip.sh before and after it, in the
+    CSV's first line), for the two-thread rows' source; '' where the line has no round trips."""
+    m = re.search(r"core-to-core round trip (\S+) ns before, (\S+) ns after", first_line or "")
+    if not m:
+        return ""
+    text = f"; core-to-core round trip {m.group(1)} ns before, {m.group(2)} ns after"
+    try:
+        values = [float(m.group(1)), float(m.group(2))]
+    except ValueError:
+        return text
+    if any(v != v for v in values):
+        return text
+    slow = SLOW_ROUND_TRIP_NS
+    kind = "the slow mode" if min(values) > slow else "the fast mode" if max(values) <= slow else "the mode changed"
+    return f"{text}: {kind} (slow: > {slow} ns)"
 
 
 def medians(rows):
@@ -34,8 +58,8 @@ def medians(rows):
 def main():
     results = sys.argv[1] if len(sys.argv) > 1 else "bench/results"
     cpu, step_rows = read(os.path.join(results, "step.csv"))
-    _, sbs_rows = read(os.path.join(results, "side_by_side.csv"))
-    _, thread_rows = read(os.path.join(results, "threads.csv"))
+    sbs_first, sbs_rows = read(os.path.join(results, "side_by_side.csv"))
+    threads_first, thread_rows = read(os.path.join(results, "threads.csv"))
     step = medians(step_rows)
     ns = {k: float(v["ns_per_particle_step"]) for k, v in step.items()}
     rows = []
@@ -72,17 +96,19 @@ def main():
     for disks in ("5792", "100000"):
         one, two = ns.get(f"threads/threads:1/disks:{disks}"), ns.get(f"threads/threads:2/disks:{disks}")
         if one and two:
-            add(2, f"2 threads speed-up, {disks} disks", one / two, ">= 1.8", one / two >= 1.8, "step.csv threads")
+            add(2, f"2 threads speed-up, {disks} disks", one / two, ">= 1.8", one / two >= 1.8,
+                "step.csv threads" + mode(cpu))
     if ours and sbs.get(("grainlab", "viscous", "2")):
         r = ours / sbs[("grainlab", "viscous", "2")]
-        add(2, "2 threads speed-up, side-by-side case", r, ">= 1.8", r >= 1.8, "side_by_side.csv best of 3")
+        add(2, "2 threads speed-up, side-by-side case", r, ">= 1.8", r >= 1.8,
+            "side_by_side.csv best of 3" + mode(sbs_first))
     # Beside a busy process pinned to the second core (bench_threads.cpp), the team adapting its count.
     busy = {k: float(v["ns_per_particle_step"]) for k, v in medians(thread_rows).items()}
     for disks in ("5792", "100000"):
         one, two = busy.get(f"busy/threads:1/disks:{disks}"), busy.get(f"busy/threads:2/disks:{disks}")
         if one and two:
             add(2, f"busy core: 2 threads / 1 thread, {disks} disks", two / one, "<= 1.1", two / one <= 1.1,
-                "threads.csv busy/*")
+                "threads.csv busy/*" + mode(threads_first))
     if "frictional/1000000" in ns and "frictional/5792" in ns:
         r = ns["frictional/1000000"] / ns["frictional/5792"]
         add(5, "1M disks / 5792 disks per particle-step", r, "<= 1.3", r <= 1.3, "step.csv frictional")

@@ -1,0 +1,75 @@
+// The round trip of one cache line between two cores, in ns: two threads
+// pinned to the first two CPUs this process may use pass a counter back and
+// forth through one atomic. On this kind of shared host the two vCPUs are
+// sometimes close (90-120 ns: the fast mode) and sometimes far apart
+// (300-500 ns: the slow mode), for minutes at a time, and the two-thread rows
+// of a benchmark follow (bench/run.sh writes the figure before and after each
+// benchmark into its CSV's first line).
+//   build/bench/bench_core_latency    prints the median of 5 runs, or "nan" with fewer than 2 CPUs
+#include <pthread.h>
+#include <sched.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <thread>
+#include <vector>
+
+namespace {
+
+bool pin_to(int cpu) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    return pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0;
+}
+
+// The CPUs this process may run on, in order.
+std::vector<int> allowed_cpus() {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    std::vector<int> cpus;
+    if (sched_getaffinity(0, sizeof set, &set) != 0) return cpus;
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+        if (CPU_ISSET(c, &set)) cpus.push_back(c);
+    return cpus;
+}
+
+// Mean round trip over `exchanges` passes, the threads on CPUs a and b.
+double round_trip_ns(int a, int b, int exchanges) {
+    alignas(64) std::atomic<int> ball{0};
+    std::thread other([&] {
+        pin_to(b);
+        for (int i = 0; i < exchanges; ++i) {
+            while (ball.load(std::memory_order_acquire) != 2 * i + 1) {
+            }
+            ball.store(2 * i + 2, std::memory_order_release);
+        }
+    });
+    pin_to(a);
+    const auto start = std::chrono::steady_clock::now();
+    for (int i = 0; i < exchanges; ++i) {
+        ball.store(2 * i + 1, std::memory_order_release);
+        while (ball.load(std::memory_order_acquire) != 2 * i + 2) {
+        }
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    other.join();
+    return seconds / exchanges * 1e9;
+}
+
+}  // namespace
+
+int main() {
+    const std::vector<int> cpus = allowed_cpus();
+    if (cpus.size() < 2) {
+        std::puts("nan");
+        return 0;
+    }
+    std::vector<double> runs;
+    for (int r = 0; r < 5; ++r) runs.push_back(round_trip_ns(cpus[0], cpus[1], 100000));
+    std::sort(runs.begin(), runs.end());
+    std::printf("%.0f\n", runs[runs.size() / 2]);
+    return 0;
+}
