@@ -77,6 +77,16 @@ inline __m512i material_of(__m512d last_field) {
     return _mm512_and_si512(_mm512_castpd_si512(last_field), _mm512_set1_epi64(0xffffffff));
 }
 
+// Double `field` of the 64-byte rows of the first (or the second) bodies of
+// eight pairs, gathered: the mass and the material, which most scenes never
+// read here (one material, dashpots cached), so that the rows' transposes
+// need not produce them (GCC drops what no path reads).
+inline __m512d gather_field(const DiskKin* kin, const DiskPair* pairs, bool second, long field) {
+    const __m512i ij = _mm512_loadu_si512(pairs);   // (i, j) per 64-bit lane, i in the low half
+    const __m512i row = second ? _mm512_srli_epi64(ij, 32) : _mm512_and_si512(ij, _mm512_set1_epi64(0xffffffff));
+    return _mm512_i64gather_pd(_mm512_add_epi64(_mm512_slli_epi64(row, 3), _mm512_set1_epi64(field)), &kin->x, 8);
+}
+
 // Coefficient `slot` of each lane's pair: one material's, or gathered by the
 // pair of materials (mi, mj) from the table of `materials` squared rows.
 inline __m512d pair_coefficient(const double* coeff, bool one_material, __m512i mi, __m512i mj, unsigned materials,
@@ -185,7 +195,7 @@ void linear_disk_contacts(const DiskContactArgs& a) {
                     __builtin_prefetch(load + ahead, 1);
                 }
             }
-            __m512d A[8], B[8];
+            __m512d A[8], B[8];   // 6 (the mass) and 7 (the material) unread: gather_field
             for (unsigned q = 0; q < 8; ++q) {
                 A[q] = _mm512_load_pd(&kin[rows[q].i].x);
                 B[q] = _mm512_load_pd(&kin[rows[q].j].x);
@@ -209,9 +219,13 @@ void linear_disk_contacts(const DiskContactArgs& a) {
             const __m512d vx = _mm512_sub_pd(A[2], B[2]), vy = _mm512_sub_pd(A[3], B[3]);
 
             // The pair's coefficients: one material, or gathered by the pair of materials.
+            __m512i mi = _mm512_setzero_si512(), mj = _mm512_setzero_si512();
+            if (!one_material) {
+                mi = material_of(gather_field(kin, rows, false, 7));
+                mj = material_of(gather_field(kin, rows, true, 7));
+            }
             auto coefficient = [&](int slot) {
-                return pair_coefficient(coeff, one_material, material_of(A[7]), material_of(B[7]), a.materials, live,
-                                        slot);
+                return pair_coefficient(coeff, one_material, mi, mj, a.materials, live, slot);
             };
 
             // Linear normal spring and dashpot: fe = kn overlap, fn = fe + 2 z sqrt(m_eff kn) vn.
@@ -224,7 +238,9 @@ void linear_disk_contacts(const DiskContactArgs& a) {
                 if (dashpot_c) {
                     c = _mm512_maskz_loadu_pd(live, dashpot_c + k);
                 } else {
-                    const __m512d m_eff = _mm512_div_pd(_mm512_mul_pd(A[6], B[6]), _mm512_add_pd(A[6], B[6]));
+                    const __m512d mi_mass = gather_field(kin, rows, false, 6), mj_mass = gather_field(kin, rows, true, 6);
+                    const __m512d m_eff =
+                        _mm512_div_pd(_mm512_mul_pd(mi_mass, mj_mass), _mm512_add_pd(mi_mass, mj_mass));
                     const __m512d z2 = _mm512_add_pd(coefficient(kDamping), coefficient(kDamping));
                     c = _mm512_mul_pd(z2, _mm512_sqrt_pd(_mm512_mul_pd(m_eff, kn)));
                 }
