@@ -5,13 +5,14 @@
 // (300-500 ns: the slow mode), for minutes at a time, and the two-thread rows
 // of a benchmark follow (bench/run.sh writes the figure before and after each
 // benchmark into its CSV's first line).
-//   build/bench/bench_core_latency    prints the median of 5 runs, or "nan" with fewer than 2 CPUs
+//   build/bench/bench_core_latency    prints the median of 5 runs, or "nan" with fewer than 2 CPUs or no pinning
 #include <pthread.h>
 #include <sched.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <thread>
 #include <vector>
@@ -36,18 +37,21 @@ std::vector<int> allowed_cpus() {
     return cpus;
 }
 
-// Mean round trip over `exchanges` passes, the threads on CPUs a and b.
+// Mean round trip over `exchanges` passes, the threads on CPUs a and b; NaN
+// where either thread could not be pinned (two threads on one core would
+// measure the scheduler, not the cores).
 double round_trip_ns(int a, int b, int exchanges) {
     alignas(64) std::atomic<int> ball{0};
+    std::atomic<bool> other_pinned{false};
     std::thread other([&] {
-        pin_to(b);
+        other_pinned.store(pin_to(b));
         for (int i = 0; i < exchanges; ++i) {
             while (ball.load(std::memory_order_acquire) != 2 * i + 1) {
             }
             ball.store(2 * i + 2, std::memory_order_release);
         }
     });
-    pin_to(a);
+    const bool pinned = pin_to(a);
     const auto start = std::chrono::steady_clock::now();
     for (int i = 0; i < exchanges; ++i) {
         ball.store(2 * i + 1, std::memory_order_release);
@@ -56,7 +60,7 @@ double round_trip_ns(int a, int b, int exchanges) {
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     other.join();
-    return seconds / exchanges * 1e9;
+    return pinned && other_pinned.load() ? seconds / exchanges * 1e9 : NAN;
 }
 
 }  // namespace
@@ -69,6 +73,11 @@ int main() {
     }
     std::vector<double> runs;
     for (int r = 0; r < 5; ++r) runs.push_back(round_trip_ns(cpus[0], cpus[1], 100000));
+    for (double r : runs)
+        if (std::isnan(r)) {
+            std::puts("nan");
+            return 0;
+        }
     std::sort(runs.begin(), runs.end());
     std::printf("%.0f\n", runs[runs.size() / 2]);
     return 0;
