@@ -295,6 +295,7 @@ private:
     WallPairs wall_pairs_;
     std::vector<DiskPair> fresh_disk_pairs_, scratch_disk_pairs_;
     std::vector<WallPair> fresh_wall_pairs_, scratch_wall_pairs_;
+    mutable StepBoundScratch bound_scratch_;   // compute_bound's arrays, kept from one rebuild to the next
     // The fixed decomposition (core/contacts.hpp, kParts): the order the pair
     // lists are stored in, where their groups begin (disk pairs: cross, own
     // per part; wall pairs: one per part), and the deferred loads of the cross

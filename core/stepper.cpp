@@ -174,8 +174,8 @@ StepBound Scene::step_bound() {
 }
 
 StepBound Scene::compute_bound() const {
-    return critical_step(disks_, clumps_, walls_, materials_, disk_pairs_, wall_pairs_, settings_.local_damping,
-                         skin_);
+    return critical_step(disks_, clumps_, walls_, materials_, disk_pairs_, wall_pairs_, bound_scratch_,
+                         settings_.local_damping, skin_);
 }
 
 bool Scene::needs_rebuild(double max_disk_d2) const {

@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <optional>
+#include <cstdint>
+#include <memory>
 
 #include "core/contact_geometry.hpp"
 #include "core/contact_model.hpp"
@@ -28,6 +29,13 @@ void add_square(Block& m, double k, const Vec3& u) {
         for (int q = p; q < 3; ++q) m[3 * p + q] += k * u[p] * u[q];
 }
 double dot3(const Vec3& u, const Vec3& v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; }
+
+// One direction of a contact (normal, shear or rolling): its stiffness (or
+// dashpot) k and its mass-normalised rows, u on body a and v on body b.
+struct Direction {
+    double k;
+    Vec3 u, v;
+};
 
 // Largest eigenvalue of a symmetric 3x3 matrix (its upper triangle), closed
 // form (the trigonometric solution of the characteristic cubic).
@@ -56,28 +64,48 @@ double spectral_norm(const Block& b) {
 }
 
 // The spectral norm of one contact's coupling block B = sum_t k_t u_t v_t^T
-// (one to three directions: normal, shear, rolling). One direction: |k| |u|
-// |v|. Two: B = U K V^T, and the nonzero eigenvalues of B^T B are those of
-// the 2x2 product (K U^T U K)(V^T V), from its trace and discriminant, with
-// no cubic to solve. The discriminant is enlarged by 32 eps tr^2, more than
-// its round-off, so the root stays an upper bound (looser by < 1e-7).
-// Three: the block itself.
-double coupling_norm(int terms, const double* k, const Vec3* u, const Vec3* v) {
-    if (terms == 1) return std::fabs(k[0]) * std::sqrt(dot3(u[0], u[0]) * dot3(v[0], v[0]));
-    if (terms == 2) {
-        const double a00 = k[0] * k[0] * dot3(u[0], u[0]), a01 = k[0] * k[1] * dot3(u[0], u[1]),
-                     a11 = k[1] * k[1] * dot3(u[1], u[1]);
-        const double g00 = dot3(v[0], v[0]), g01 = dot3(v[0], v[1]), g11 = dot3(v[1], v[1]);
-        const double p00 = a00 * g00 + a01 * g01, p01 = a00 * g01 + a01 * g11;
-        const double p10 = a01 * g00 + a11 * g01, p11 = a01 * g01 + a11 * g11;
-        const double tr = p00 + p11, disc = (p00 - p11) * (p00 - p11) + 4.0 * p01 * p10;
-        const double lambda = 0.5 * (tr + std::sqrt(std::max(disc, 0.0) + 32.0 * 2.3e-16 * tr * tr));
-        return std::sqrt(std::max(lambda, 0.0));
+// (one to three directions: normal, shear, rolling), in two halves: the
+// products, at the contact, and the square roots, later, in a loop of their
+// own (`norm`), where one contact's chain of two roots overlaps the next's
+// instead of stalling the assembly. One direction: |k| |u| |v|. Two: B = U K
+// V^T, and the nonzero eigenvalues of B^T B are those of the 2x2 product (K
+// U^T U K)(V^T V), from its trace and discriminant, with no cubic to solve.
+// The discriminant is enlarged by 32 eps tr^2, more than its round-off, so
+// the root stays an upper bound (looser by < 1e-7). Three: the block itself.
+struct PendingNorms {
+    enum Kind : std::uint8_t { kDone, kOne, kTwo };
+    // kDone: x the norm; kOne: |k| and |u|^2 |v|^2; kTwo: the trace and the discriminant.
+    std::vector<Kind> kind;
+    std::vector<double> x, y;
+
+    void resize(std::size_t n) { kind.resize(n), x.resize(n), y.resize(n); }
+    double norm(std::size_t c) const {
+        if (kind[c] == kOne) return x[c] * std::sqrt(y[c]);
+        if (kind[c] == kTwo) {
+            const double lambda = 0.5 * (x[c] + std::sqrt(std::max(y[c], 0.0) + 32.0 * 2.3e-16 * x[c] * x[c]));
+            return std::sqrt(std::max(lambda, 0.0));
+        }
+        return x[c];
     }
-    Block b{};
-    for (int t = 0; t < terms; ++t) add_outer(b, k[t], u[t], v[t]);
-    return spectral_norm(b);
-}
+    // Contact c's products, from its Terms directions.
+    template <int Terms>
+    void set(std::size_t c, const std::array<Direction, Terms>& d) {
+        if constexpr (Terms == 1) {
+            kind[c] = kOne, x[c] = std::fabs(d[0].k), y[c] = dot3(d[0].u, d[0].u) * dot3(d[0].v, d[0].v);
+        } else if constexpr (Terms == 2) {
+            const double a00 = d[0].k * d[0].k * dot3(d[0].u, d[0].u), a01 = d[0].k * d[1].k * dot3(d[0].u, d[1].u),
+                         a11 = d[1].k * d[1].k * dot3(d[1].u, d[1].u);
+            const double g00 = dot3(d[0].v, d[0].v), g01 = dot3(d[0].v, d[1].v), g11 = dot3(d[1].v, d[1].v);
+            const double p00 = a00 * g00 + a01 * g01, p01 = a00 * g01 + a01 * g11;
+            const double p10 = a01 * g00 + a11 * g01, p11 = a01 * g01 + a11 * g11;
+            kind[c] = kTwo, x[c] = p00 + p11, y[c] = (p00 - p11) * (p00 - p11) + 4.0 * p01 * p10;
+        } else {
+            Block b{};
+            for (const Direction& t : d) add_outer(b, t.k, t.u, t.v);
+            kind[c] = kDone, x[c] = spectral_norm(b);
+        }
+    }
+};
 
 // The mass-normalised matrix of a contact network (stiffness, or dashpots) as
 // 3x3 blocks: one diagonal block per body, one coupling block per contact.
@@ -96,38 +124,48 @@ double coupling_norm(int terms, const double* k, const Vec3* u, const Vec3* v) {
 // bound: rigorous for any positive w, tighter as w nears N's Perron vector.
 class BlockNetwork {
 public:
-    // `contacts`: the couplings to make room for (growing the vector copied
-    // it over and over: a third of the bound's time at a rebuild).
-    BlockNetwork(std::size_t bodies, std::size_t contacts) : diag_(bodies, Block{}) { couplings_.reserve(contacts); }
-
-    // One direction's rows, u on body a and v on body b (b < 0: a wall, which
-    // has no rows), with stiffness (or dashpot) k.
-    void add(double k, long a, const Vec3& u, long b, const Vec3& v) {
-        add_square(diag_[a], k, u);
-        if (b < 0) return;
-        add_square(diag_[b], k, v);
-        if (terms_ == 0) a_ = a, b_ = b;
-        k_[terms_] = k, u_[terms_] = u, v_[terms_] = v;
-        ++terms_;
+    // Empties the network for `bodies` bodies and up to `contacts` couplings,
+    // keeping its arrays' memory (see StepBoundScratch).
+    void reset(std::size_t bodies, std::size_t contacts) {
+        diag_.assign(bodies, Block{});
+        if (ends_.size() < contacts) ends_.resize(contacts), pending_.resize(contacts);
+        contacts_ = 0;
     }
-    // Ends the contact begun by the add() calls since the last end_contact():
-    // its coupling block enters by its norm alone.
-    void end_contact() {
-        if (terms_ > 0) couplings_.push_back({std::size_t(a_), std::size_t(b_), coupling_norm(terms_, k_, u_, v_)});
-        terms_ = 0;
+
+    // One contact of Terms directions between bodies a and b (b < 0: a wall,
+    // which has no rows): their rows into the diagonal blocks, and the
+    // coupling block by its norm alone (at most `contacts` of reset's, one
+    // per pair). The directions come as one array of fixed size, whose
+    // constant indices let the compiler keep them in registers: taken one by
+    // one into arrays indexed at run time, they went through memory, and
+    // their reloads, wider than the stores, stalled every pair.
+    template <int Terms>
+    void add(long a, long b, const std::array<Direction, Terms>& d) {
+        for (const Direction& t : d) add_square(diag_[a], t.k, t.u);
+        if (b < 0) return;
+        for (const Direction& t : d) add_square(diag_[b], t.k, t.v);
+        ends_[contacts_] = {std::uint32_t(a), std::uint32_t(b)};
+        pending_.set<Terms>(contacts_, d);
+        ++contacts_;
     }
 
     // An upper bound on the largest eigenvalue, and the body where it is reached.
-    std::pair<double, std::size_t> bound(int iterations = 8) const {
+    std::pair<double, std::size_t> bound(int iterations = 8) {
         const std::size_t n = diag_.size();
         if (n == 0) return {0.0, 0};
-        std::vector<double> own(n), w(n, 1.0), next(n);
-        for (std::size_t i = 0; i < n; ++i) own[i] = std::max(largest_eigenvalue(diag_[i]), 0.0);
+        own_.resize(n), next_.resize(n), norms_.resize(contacts_);
+        w_.assign(n, 1.0);
+        for (std::size_t i = 0; i < n; ++i) own_[i] = std::max(largest_eigenvalue(diag_[i]), 0.0);
+        for (std::size_t c = 0; c < contacts_; ++c) norms_[c] = pending_.norm(c);
+        const std::vector<double>& own = own_;
+        std::vector<double>& w = w_;
+        std::vector<double>& next = next_;
         auto apply = [&](const std::vector<double>& x, std::vector<double>& y) {
             for (std::size_t i = 0; i < n; ++i) y[i] = own[i] * x[i];
-            for (const Coupling& c : couplings_) {
-                y[c.a] += c.norm * x[c.b];
-                y[c.b] += c.norm * x[c.a];
+            for (std::size_t c = 0; c < contacts_; ++c) {
+                const Ends e = ends_[c];
+                y[e.a] += norms_[c] * x[e.b];
+                y[e.b] += norms_[c] * x[e.a];
             }
         };
         for (int it = 0; it < iterations; ++it) {
@@ -147,17 +185,16 @@ public:
     }
 
 private:
-    struct Coupling {
-        std::size_t a, b;
-        double norm;   // of the contact's coupling block
+    struct Ends {
+        std::uint32_t a, b;   // the bodies a contact couples
     };
     std::vector<Block> diag_;   // upper triangles
-    std::vector<Coupling> couplings_;
-    // The open contact's directions.
-    int terms_ = 0;
-    long a_ = 0, b_ = 0;
-    double k_[3] = {};
-    Vec3 u_[3] = {}, v_[3] = {};
+    // The first contacts_ entries: each contact's bodies and its coupling
+    // block's norm to finish; then the power iterations' vectors.
+    std::vector<Ends> ends_;
+    PendingNorms pending_;
+    std::size_t contacts_ = 0;
+    std::vector<double> own_, w_, next_, norms_;
 };
 
 // One end of a contact as the rigid body that carries it: its index among
@@ -210,45 +247,68 @@ double twin_stiffness(const MaterialTable& materials, const DiskKin& d, double o
 
 }  // namespace
 
+struct StepBoundScratch::Impl {
+    BlockNetwork stiffness, damping;
+    std::vector<Body> bodies;   // by disk row
+};
+
+StepBoundScratch::StepBoundScratch() : impl_(std::make_unique<Impl>()) {}
+StepBoundScratch::~StepBoundScratch() = default;
+StepBoundScratch::StepBoundScratch(const StepBoundScratch&) : StepBoundScratch() {}
+
 StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const std::vector<Wall>& walls,
                         const MaterialTable& materials, const DiskPairs& disk_pairs, const WallPairs& wall_pairs,
                         double local_damping, double overlap_margin) {
+    StepBoundScratch scratch;
+    return critical_step(disks, clumps, walls, materials, disk_pairs, wall_pairs, scratch, local_damping,
+                         overlap_margin);
+}
+
+StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const std::vector<Wall>& walls,
+                        const MaterialTable& materials, const DiskPairs& disk_pairs, const WallPairs& wall_pairs,
+                        StepBoundScratch& scratch, double local_damping, double overlap_margin) {
     const std::size_t n = disks.size(), bodies = n + clumps.size();
-    BlockNetwork stiffness(bodies, disk_pairs.size());
+    BlockNetwork& stiffness = scratch.impl_->stiffness;
+    stiffness.reset(bodies, disk_pairs.size());
     // The dashpot matrix, built like the normal stiffness with c = 2 z
     // sqrt(m_eff kn) (see below); only when some pair has dashpots.
-    std::optional<BlockNetwork> damping;
+    BlockNetwork* damping = nullptr;
+    // Each row's body once (two square roots), not at each of its pairs.
+    std::vector<Body>& body = scratch.impl_->bodies;
+    body.resize(n);
+    for (std::size_t k = 0; k < n; ++k) body[k] = body_of(disks, clumps, k);
     // A pair's stiffnesses come from its contact model (pair_stiffness).
     const ContactModel& model = materials.model();
-    // Adds one contact acting at `point`; `b` is null for a wall contact.
-    auto add_contact = [&](const PairCoefficients& c, ContactGeometry g, Vec2 point, const Body& a,
-                           const Body* b) {
+    // Adds one contact; `b` is null for a wall contact. `g` (passed by
+    // reference: copying its 136 bytes cost more than the rest) takes the
+    // largest overlap until the next rebuild.
+    auto add_contact = [&](const PairCoefficients& c, ContactGeometry& g, const Body& a, const Body* b) {
+        const Vec2 point = g.point;
         const long bi = b ? b->index : -1;
         g.overlap = std::max(g.overlap, 0.0) + overlap_margin;
         const PairStiffness k = pair_stiffness(model, c, g);
         const unsigned laws = model.effects(c);
-        const Vec3 un = direction_row(g.n, point, a), vn = b ? negated(direction_row(g.n, point, *b)) : Vec3{};
-        stiffness.add(k.kn, a.index, un, bi, vn);
-        if (laws & kFriction) {
-            const Vec2 t = perp(g.n);
-            stiffness.add(k.ks, a.index, direction_row(t, point, a), bi,
-                          b ? negated(direction_row(t, point, *b)) : Vec3{});
+        const Direction normal{k.kn, direction_row(g.n, point, a),
+                               b ? negated(direction_row(g.n, point, *b)) : Vec3{}};
+        const Vec2 t = perp(g.n);
+        const Direction shear{k.ks, direction_row(t, point, a), b ? negated(direction_row(t, point, *b)) : Vec3{}};
+        const Direction rolling{k.kr, Vec3{0.0, 0.0, a.r}, Vec3{0.0, 0.0, b ? -b->r : 0.0}};
+        switch (laws & (kFriction | kRolling)) {
+        case 0: stiffness.add<1>(a.index, bi, {normal}); break;
+        case kFriction: stiffness.add<2>(a.index, bi, {normal, shear}); break;
+        case kRolling: stiffness.add<2>(a.index, bi, {normal, rolling}); break;
+        default: stiffness.add<3>(a.index, bi, {normal, shear, rolling}); break;
         }
-        if (laws & kRolling)
-            stiffness.add(k.kr, a.index, Vec3{0.0, 0.0, a.r}, bi, Vec3{0.0, 0.0, b ? -b->r : 0.0});
-        stiffness.end_contact();
         if (laws & kViscous) {
-            if (!damping) damping.emplace(bodies, disk_pairs.size());
-            damping->add(k.dashpot, a.index, un, bi, vn);
-            damping->end_contact();
+            if (!damping) damping = &scratch.impl_->damping, damping->reset(bodies, disk_pairs.size());
+            damping->add<1>(a.index, bi, {Direction{k.dashpot, normal.u, normal.v}});
         }
     };
     for (const DiskPair& p : disk_pairs.pairs) {
         const DiskKin& A = disks.kin[p.i];
         const DiskKin& B = disks.kin[p.j];
-        const ContactGeometry g = geometry(A, B, probe(A, B));
-        const Body a = body_of(disks, clumps, p.i), b = body_of(disks, clumps, p.j);
-        add_contact(materials.pair(A.mat, B.mat), g, g.point, a, &b);
+        ContactGeometry g = geometry(A, B, probe(A, B));
+        add_contact(materials.pair(A.mat, B.mat), g, body[p.i], &body[p.j]);
     }
     for (const WallPair& p : wall_pairs.pairs) {
         const DiskKin& D = disks.kin[p.disk];
@@ -257,8 +317,8 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
         // At a joint of walls an end-point contact is the joined wall's alone,
         // as in the contact kernel: counting it twice doubled its stiffness.
         if (duplicate_at_joint(walls, p.wall, probed.q, probed.centre, D.r)) continue;
-        const ContactGeometry g = geometry(D, w, probed);
-        add_contact(materials.pair(D.mat, w.mat), g, g.point, body_of(disks, clumps, p.disk), nullptr);
+        ContactGeometry g = geometry(D, w, probed);
+        add_contact(materials.pair(D.mat, w.mat), g, body[p.disk], nullptr);
     }
     StepBound out;
     const auto [omega2_network, where] = stiffness.bound();

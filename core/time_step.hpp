@@ -9,6 +9,7 @@
 // (k_s arm^2, and the rolling stiffness k_r) enter through the same rows.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "core/clumps.hpp"
@@ -44,5 +45,30 @@ struct StepBound {
 StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const std::vector<Wall>& walls,
                         const MaterialTable& materials, const DiskPairs& disk_pairs, const WallPairs& wall_pairs,
                         double local_damping = 0.0, double overlap_margin = 0.0);
+
+// The bound's working arrays, kept from one call to the next (the scene
+// holds one: it bounds the step at every rebuild). Taken fresh at each call,
+// arrays this size may come from the system each time and cost a page fault
+// per 4 KiB, about 10 us each in a VM: 3.05 ms against 1.11 at 5792 disks
+// in one version. Copying one copies nothing: it is scratch, not state.
+class StepBoundScratch {
+public:
+    StepBoundScratch();
+    ~StepBoundScratch();
+    StepBoundScratch(const StepBoundScratch&);
+    StepBoundScratch& operator=(const StepBoundScratch&) { return *this; }
+
+private:
+    friend StepBound critical_step(const DiskStore&, const ClumpStore&, const std::vector<Wall>&,
+                                   const MaterialTable&, const DiskPairs&, const WallPairs&, StepBoundScratch&,
+                                   double, double);
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+// The same, with its arrays in `scratch`.
+StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const std::vector<Wall>& walls,
+                        const MaterialTable& materials, const DiskPairs& disk_pairs, const WallPairs& wall_pairs,
+                        StepBoundScratch& scratch, double local_damping, double overlap_margin);
 
 }  // namespace grainlab
