@@ -39,7 +39,8 @@ MemoryUse memory_use(const Scene& s) {
                bytes(s.row_of_id_) + s.id_is_clump_.capacity() / 8;
     m.pairs = pair_bytes(s.disk_pairs_) + pair_bytes(s.wall_pairs_) + bytes(s.deferred_, s.deferred_to_);
     m.pair_build = s.broad_.memory_bytes() +
-                   bytes(s.fresh_disk_pairs_, s.scratch_disk_pairs_, s.fresh_wall_pairs_, s.scratch_wall_pairs_);
+                   bytes(s.fresh_disk_pairs_, s.scratch_disk_pairs_, s.fresh_wall_pairs_, s.scratch_wall_pairs_) +
+                   s.bound_scratch_.bytes();
     return m;
 }
 

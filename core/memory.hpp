@@ -11,7 +11,7 @@ class Scene;
 struct MemoryUse {
     std::size_t bodies = 0;       // disk rows, clumps, id maps
     std::size_t pairs = 0;        // candidate pairs with their contact state
-    std::size_t pair_build = 0;   // the broad phase's grid and the rebuild's lists kept for reuse
+    std::size_t pair_build = 0;   // kept for reuse: the broad phase's grid, the rebuild's lists, the bound's arrays
     std::size_t total() const { return bodies + pairs + pair_build; }
 };
 

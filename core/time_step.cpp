@@ -30,6 +30,11 @@ void add_square(Block& m, double k, const Vec3& u) {
 }
 double dot3(const Vec3& u, const Vec3& v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; }
 
+template <typename T>
+std::size_t capacity_bytes(const std::vector<T>& v) {
+    return v.capacity() * sizeof(T);
+}
+
 // One direction of a contact (normal, shear or rolling): its stiffness (or
 // dashpot) k and its mass-normalised rows, u on body a and v on body b.
 struct Direction {
@@ -149,6 +154,12 @@ public:
         ++contacts_;
     }
 
+    std::size_t bytes() const {
+        return capacity_bytes(diag_) + capacity_bytes(ends_) + capacity_bytes(pending_.kind) +
+               capacity_bytes(pending_.x) + capacity_bytes(pending_.y) + capacity_bytes(own_) + capacity_bytes(w_) +
+               capacity_bytes(next_) + capacity_bytes(norms_);
+    }
+
     // An upper bound on the largest eigenvalue, and the body where it is reached.
     std::pair<double, std::size_t> bound(int iterations = 8) {
         const std::size_t n = diag_.size();
@@ -255,6 +266,10 @@ struct StepBoundScratch::Impl {
 StepBoundScratch::StepBoundScratch() : impl_(std::make_unique<Impl>()) {}
 StepBoundScratch::~StepBoundScratch() = default;
 StepBoundScratch::StepBoundScratch(const StepBoundScratch&) : StepBoundScratch() {}
+std::size_t StepBoundScratch::bytes() const {
+    return impl_->stiffness.bytes() + impl_->damping.bytes() + capacity_bytes(impl_->bodies);
+}
+void StepBoundScratch::release() { impl_ = std::make_unique<Impl>(); }
 
 StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const std::vector<Wall>& walls,
                         const MaterialTable& materials, const DiskPairs& disk_pairs, const WallPairs& wall_pairs,
@@ -350,6 +365,7 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
     // that disk diverge at dt_safety 0.95.)
     const double cmax = damping ? damping_scale * damping->bound().first : 0.0;
     out.critical_dt = omega2 > 0 ? 2.0 / (std::sqrt(omega2 + 0.25 * cmax * cmax) + 0.5 * cmax) : INFINITY;
+    if (bodies > kKeepBoundScratchBodies) scratch.release();
     return out;
 }
 

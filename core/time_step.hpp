@@ -50,13 +50,21 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
 // holds one: it bounds the step at every rebuild). Taken fresh at each call,
 // arrays this size may come from the system each time and cost a page fault
 // per 4 KiB, about 10 us each in a VM: 3.05 ms against 1.11 at 5792 disks
-// in one version. Copying one copies nothing: it is scratch, not state.
+// in one version. Beyond kKeepBoundScratchBodies bodies critical_step gives
+// them back after each call, as before they were kept: there they would hold
+// ~220 bytes a disk between rebuilds, two thirds of the scene's own (the
+// issue's budget at 1M disks is 350 in all). Copying one copies nothing: it
+// is scratch, not state.
+constexpr std::size_t kKeepBoundScratchBodies = std::size_t(1) << 17;
+
 class StepBoundScratch {
 public:
     StepBoundScratch();
     ~StepBoundScratch();
     StepBoundScratch(const StepBoundScratch&);
     StepBoundScratch& operator=(const StepBoundScratch&) { return *this; }
+    std::size_t bytes() const;   // the memory its arrays hold (core/memory.cpp)
+    void release();              // gives it back
 
 private:
     friend StepBound critical_step(const DiskStore&, const ClumpStore&, const std::vector<Wall>&,
