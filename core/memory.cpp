@@ -12,14 +12,9 @@ namespace grainlab {
 
 namespace {
 
-template <typename T>
-std::size_t bytes(const std::vector<T>& v) {
-    return v.capacity() * sizeof(T);
-}
-
 template <typename... V>
 std::size_t bytes(const V&... v) {
-    return (bytes(v) + ...);
+    return (capacity_bytes(v) + ...);
 }
 
 template <typename Pair>

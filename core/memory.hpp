@@ -3,10 +3,17 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 namespace grainlab {
 
 class Scene;
+
+// What a vector really holds: its capacity, not its size.
+template <typename T>
+std::size_t capacity_bytes(const std::vector<T>& v) {
+    return v.capacity() * sizeof(T);
+}
 
 struct MemoryUse {
     std::size_t bodies = 0;       // disk rows, clumps, id maps

@@ -9,6 +9,7 @@
 #include "core/contact_geometry.hpp"
 #include "core/contact_model.hpp"
 #include "core/effects.hpp"
+#include "core/memory.hpp"
 
 namespace grainlab {
 
@@ -29,11 +30,6 @@ void add_square(Block& m, double k, const Vec3& u) {
         for (int q = p; q < 3; ++q) m[3 * p + q] += k * u[p] * u[q];
 }
 double dot3(const Vec3& u, const Vec3& v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; }
-
-template <typename T>
-std::size_t capacity_bytes(const std::vector<T>& v) {
-    return v.capacity() * sizeof(T);
-}
 
 // One direction of a contact (normal, shear or rolling): its stiffness (or
 // dashpot) k and its mass-normalised rows, u on body a and v on body b.
@@ -273,14 +269,6 @@ void StepBoundScratch::release() { impl_ = std::make_unique<Impl>(); }
 
 StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const std::vector<Wall>& walls,
                         const MaterialTable& materials, const DiskPairs& disk_pairs, const WallPairs& wall_pairs,
-                        double local_damping, double overlap_margin) {
-    StepBoundScratch scratch;
-    return critical_step(disks, clumps, walls, materials, disk_pairs, wall_pairs, scratch, local_damping,
-                         overlap_margin);
-}
-
-StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const std::vector<Wall>& walls,
-                        const MaterialTable& materials, const DiskPairs& disk_pairs, const WallPairs& wall_pairs,
                         StepBoundScratch& scratch, double local_damping, double overlap_margin) {
     const std::size_t n = disks.size(), bodies = n + clumps.size();
     BlockNetwork& stiffness = scratch.impl_->stiffness;
@@ -305,14 +293,17 @@ StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const 
         const unsigned laws = model.effects(c);
         const Direction normal{k.kn, direction_row(g.n, point, a),
                                b ? negated(direction_row(g.n, point, *b)) : Vec3{}};
-        const Vec2 t = perp(g.n);
-        const Direction shear{k.ks, direction_row(t, point, a), b ? negated(direction_row(t, point, *b)) : Vec3{}};
-        const Direction rolling{k.kr, Vec3{0.0, 0.0, a.r}, Vec3{0.0, 0.0, b ? -b->r : 0.0}};
+        // The shear and rolling rows only for the laws that have them.
+        auto shear = [&] {
+            const Vec2 t = perp(g.n);
+            return Direction{k.ks, direction_row(t, point, a), b ? negated(direction_row(t, point, *b)) : Vec3{}};
+        };
+        auto rolling = [&] { return Direction{k.kr, Vec3{0.0, 0.0, a.r}, Vec3{0.0, 0.0, b ? -b->r : 0.0}}; };
         switch (laws & (kFriction | kRolling)) {
         case 0: stiffness.add<1>(a.index, bi, {normal}); break;
-        case kFriction: stiffness.add<2>(a.index, bi, {normal, shear}); break;
-        case kRolling: stiffness.add<2>(a.index, bi, {normal, rolling}); break;
-        default: stiffness.add<3>(a.index, bi, {normal, shear, rolling}); break;
+        case kFriction: stiffness.add<2>(a.index, bi, {normal, shear()}); break;
+        case kRolling: stiffness.add<2>(a.index, bi, {normal, rolling()}); break;
+        default: stiffness.add<3>(a.index, bi, {normal, shear(), rolling()}); break;
         }
         if (laws & kViscous) {
             if (!damping) damping = &scratch.impl_->damping, damping->reset(bodies, disk_pairs.size());

@@ -26,6 +26,34 @@ struct StepBound {
     std::uint32_t limiting_body = 0;
 };
 
+// The bound's working arrays, kept from one call to the next (the scene
+// holds one: it bounds the step at every rebuild). Taken fresh at each call,
+// arrays this size may come from the system each time and cost a page fault
+// per 4 KiB, about 10 us each in a VM: 3.05 ms against 1.11 at 5792 disks
+// in one version. Beyond kKeepBoundScratchBodies bodies critical_step gives
+// them back after each call, as before they were kept: there they would hold
+// ~300 bytes a disk between rebuilds (~590 with dashpots), about as much as
+// the scene itself (the budget at 1M disks is 350 in all). Copying
+// one copies nothing: it is scratch, not state.
+constexpr std::size_t kKeepBoundScratchBodies = std::size_t(1) << 17;
+
+class StepBoundScratch {
+public:
+    StepBoundScratch();
+    ~StepBoundScratch();
+    StepBoundScratch(const StepBoundScratch&);
+    StepBoundScratch& operator=(const StepBoundScratch&) { return *this; }
+    std::size_t bytes() const;   // the memory its arrays hold (counted by core/memory.cpp)
+    void release();              // gives it back
+
+private:
+    friend StepBound critical_step(const DiskStore&, const ClumpStore&, const std::vector<Wall>&,
+                                   const MaterialTable&, const DiskPairs&, const WallPairs&, StepBoundScratch&,
+                                   double, double);
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
 // For a clump, the rows are its centroid's: each member contact enters with
 // its arm r_c from the centroid, k_n (r_c x n)^2 + k_s (r_c x t)^2 + k_r.
 //
@@ -42,39 +70,6 @@ struct StepBound {
 // A stiffness that grows with the overlap (Hertz) enters at the largest
 // overlap the pair can reach before the next rebuild: its overlap now plus
 // `overlap_margin` (the skin: no pair closes by more before a rebuild).
-StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const std::vector<Wall>& walls,
-                        const MaterialTable& materials, const DiskPairs& disk_pairs, const WallPairs& wall_pairs,
-                        double local_damping = 0.0, double overlap_margin = 0.0);
-
-// The bound's working arrays, kept from one call to the next (the scene
-// holds one: it bounds the step at every rebuild). Taken fresh at each call,
-// arrays this size may come from the system each time and cost a page fault
-// per 4 KiB, about 10 us each in a VM: 3.05 ms against 1.11 at 5792 disks
-// in one version. Beyond kKeepBoundScratchBodies bodies critical_step gives
-// them back after each call, as before they were kept: there they would hold
-// ~220 bytes a disk between rebuilds, two thirds of the scene's own (the
-// issue's budget at 1M disks is 350 in all). Copying one copies nothing: it
-// is scratch, not state.
-constexpr std::size_t kKeepBoundScratchBodies = std::size_t(1) << 17;
-
-class StepBoundScratch {
-public:
-    StepBoundScratch();
-    ~StepBoundScratch();
-    StepBoundScratch(const StepBoundScratch&);
-    StepBoundScratch& operator=(const StepBoundScratch&) { return *this; }
-    std::size_t bytes() const;   // the memory its arrays hold (core/memory.cpp)
-    void release();              // gives it back
-
-private:
-    friend StepBound critical_step(const DiskStore&, const ClumpStore&, const std::vector<Wall>&,
-                                   const MaterialTable&, const DiskPairs&, const WallPairs&, StepBoundScratch&,
-                                   double, double);
-    struct Impl;
-    std::unique_ptr<Impl> impl_;
-};
-
-// The same, with its arrays in `scratch`.
 StepBound critical_step(const DiskStore& disks, const ClumpStore& clumps, const std::vector<Wall>& walls,
                         const MaterialTable& materials, const DiskPairs& disk_pairs, const WallPairs& wall_pairs,
                         StepBoundScratch& scratch, double local_damping, double overlap_margin);
