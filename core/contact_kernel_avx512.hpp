@@ -304,15 +304,24 @@ void linear_disk_contacts(const DiskContactArgs& a) {
                                                          kEnergy ? _mm512_div_pd(one, kr) : zero, energy.roll,
                                                          energy.elastic);
                 _mm512_mask_storeu_pd(rolling + k, live, m);
-                _mm512_store_pd(out_m + q0, m);
+                if constexpr (kFric) {
+                    // Each body's torque from the pair as one sum, s arm + M and s arm - M
+                    // (the one-pair kernel's order): one addition a body in the loads.
+                    _mm512_store_pd(out_ai + q0, _mm512_fmadd_pd(s, arm_i, m));
+                    _mm512_store_pd(out_aj + q0, _mm512_fmsub_pd(s, arm_j, m));
+                } else {
+                    _mm512_store_pd(out_m + q0, m);
+                }
             }
             _mm512_mask_storeu_pd(normal + k, live, _mm512_maskz_mov_pd(touch, fe));
             if constexpr (!kFusedLoads) {
                 _mm512_store_pd(out_fx + q0, fx);
                 _mm512_store_pd(out_fy + q0, fy);
-                _mm512_store_pd(out_s + q0, s);
-                _mm512_store_pd(out_ai + q0, arm_i);
-                _mm512_store_pd(out_aj + q0, arm_j);
+                if constexpr (!(kFric && kRoll)) {
+                    _mm512_store_pd(out_s + q0, s);
+                    _mm512_store_pd(out_ai + q0, arm_i);
+                    _mm512_store_pd(out_aj + q0, arm_j);
+                }
             }
             out_touch[q0 / 8] = touch;
         }
@@ -344,11 +353,13 @@ void linear_disk_contacts(const DiskContactArgs& a) {
                     lj.fy = std::fma(-neg_fn, ny, lj.fy);
                     continue;
                 }
-                if constexpr (kFric) {
+                if constexpr (kFric && kRoll) {
+                    ht += out_ai[q];
+                    lj.t += out_aj[q];
+                } else if constexpr (kFric) {
                     ht = std::fma(out_s[q], out_ai[q], ht);
                     lj.t = std::fma(out_s[q], out_aj[q], lj.t);
-                }
-                if constexpr (kRoll) {
+                } else if constexpr (kRoll) {
                     ht += out_m[q];
                     lj.t -= out_m[q];
                 }

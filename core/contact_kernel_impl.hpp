@@ -73,9 +73,11 @@ inline ContactForce contact_law(const PairCoefficients& c, const Geometry& g, co
     return f;
 }
 
-// The rolling torque on the first body, after the shear's torques are booked
-// (the order in which the linear law's results stayed bit-identical when the
-// kernels were split into narrow phase, law and scatter).
+// The rolling torque on the first body. Between disks with friction it joins
+// each body's shear torque before the sum goes into the load (s arm_i + M,
+// s arm_j - M: one addition a body); elsewhere it is added after the shear's
+// torque, the order of before the kernels were split into narrow phase, law
+// and scatter.
 template <typename Law, unsigned E, typename Geometry>
 inline double rolling_law(const PairCoefficients& c, const Geometry& g, double fe, const StateArrays& state,
                           std::size_t k, double dt, double& elastic, double& roll) {
@@ -145,11 +147,17 @@ struct DiskContact {
             const auto g = geometry(A, B, p);
             const PairCoefficients& c = a.coeff[A.mat * a.materials + B.mat];
             const ContactForce f = contact_law<Law, E>(c, g, state, k, dt, elastic, slip, viscous);
-            if constexpr (has(E, kFriction)) {
+            if constexpr (has(E, kFriction) && has(E, kRolling)) {
+                // Each body's torque from the pair as one sum (one addition a body in
+                // its load: the wide kernel computes the sums eight pairs at a time).
+                const double m = rolling_law<Law, E>(c, g, f.fe, state, k, dt, elastic, roll);
+                const double ti = g.arm_i * f.s + m, tj = g.arm_j * f.s - m;
+                load[i].t += ti;
+                lj.t += tj;
+            } else if constexpr (has(E, kFriction)) {
                 load[i].t += g.arm_i * f.s;
                 lj.t += g.arm_j * f.s;
-            }
-            if constexpr (has(E, kRolling)) {
+            } else if constexpr (has(E, kRolling)) {
                 const double m = rolling_law<Law, E>(c, g, f.fe, state, k, dt, elastic, roll);
                 load[i].t += m;
                 lj.t -= m;
