@@ -16,7 +16,11 @@ bool candidate(unsigned count, unsigned max) {
 void ThreadGovernor::reset(unsigned threads) {
     if (threads == max_) return;
     *this = ThreadGovernor{};
-    max_ = best_ = current_ = std::clamp(threads, 1u, kMaxThreads);
+    // One thread first: its two steps cost little where more threads pay, and
+    // where they do not (a busy core) no step waits for a descheduled worker
+    // before the governor knows it.
+    max_ = std::clamp(threads, 1u, kMaxThreads);
+    best_ = current_ = 1;
     for (unsigned c = 1; c <= max_; ++c) {
         wait_[c] = kFirstTrial;
         next_trial_[c] = kFirstTrial;
@@ -27,9 +31,11 @@ void ThreadGovernor::record(double seconds) {
     if (max_ == 1) return;
     seconds_ += seconds;
     ++steps_;
-    // A trial already twice as slow as the best count's window is lost.
-    const bool lost = trial_ && per_step_[best_] > 0.0 && seconds_ > 2.0 * kWindow * per_step_[best_];
-    if (steps_ == kWindow || lost) end_window();
+    // A trial, like a count's first measurement, lasts kTrialSteps steps; one
+    // whose first step is hopelessly slow (a descheduled worker) ends there.
+    const bool short_window = trial_ || per_step_[current_] == 0.0;
+    const bool hopeless = trial_ && per_step_[best_] > 0.0 && seconds_ > kHopeless * steps_ * per_step_[best_];
+    if (steps_ == (short_window ? kTrialSteps : kWindow) || hopeless) end_window();
 }
 
 void ThreadGovernor::end_window() {

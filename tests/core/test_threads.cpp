@@ -11,6 +11,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <vector>
@@ -350,6 +351,33 @@ TEST(Threads, GovernorKeepsToTheCountThatPays) {
     const auto [four_time, four_used] = governed(4, steps, two_cores);
     EXPECT_LT(four_time, 1.05 * 0.53 * double(steps));
     EXPECT_NEAR(four_used, 2.0, 0.05);
+}
+
+// A fresh scene's first steps (a benchmark's repetition, a protocol's first
+// stage: 800 steps at 100k disks are two seconds): the trials and the first
+// measurements must cost little there too. Before the trials were cut to two
+// steps and the first count to one thread, the quiet case lost 5.4% (three
+// windows of one thread), the busy one 14% with two threads 2x slower and 85%
+// with them 10x slower (its first four windows on two); now 1.4%, 1.3%, 5.6%.
+TEST(Threads, GovernorLosesLittleInTheFirstSteps) {
+    const std::uint64_t steps = 800;
+    const auto [quiet_time, quiet_used] = governed(2, steps, [](unsigned c, std::uint64_t) {
+        return c == 2 ? 1.0 / 1.9 : 1.0;
+    });
+    EXPECT_LT(quiet_time, 1.02 * double(steps) / 1.9);
+    EXPECT_GT(quiet_used, 1.97);
+    const auto [busy_time, busy_used] = governed(2, steps, [](unsigned c, std::uint64_t) {
+        return c == 2 ? 2.0 : 1.0;
+    });
+    EXPECT_LT(busy_time, 1.02 * double(steps));
+    EXPECT_LT(busy_used, 1.03);
+    const auto [stalled_time, stalled_used] = governed(2, steps, [](unsigned c, std::uint64_t) {
+        return c == 2 ? 10.0 : 1.0;
+    });
+    EXPECT_LT(stalled_time, 1.10 * double(steps));
+    std::printf("first %llu steps: quiet %.4f of the best, busy 2x %.4f, busy 10x %.4f; threads used %.3f %.3f %.3f\n",
+                static_cast<unsigned long long>(steps), quiet_time / (double(steps) / 1.9), busy_time / double(steps),
+                stalled_time / double(steps), quiet_used, busy_used, stalled_used);
 }
 
 }  // namespace
