@@ -25,7 +25,9 @@
 # Each CSV's first line gives the round trip of a cache line between the two
 # cores before and after (bench/round_trip.sh): this kind of shared host is
 # sometimes in a fast mode (90-120 ns) and sometimes in a slow one (300-500 ns),
-# for minutes at a time, and the 2-thread rows follow it.
+# for minutes at a time, and the 2-thread rows follow it; and the slower core's
+# speed relative to the faster (bench/core_speed.sh): in the slow mode the second
+# vCPU has run at 0.65-0.8 of the first, which caps two threads at 1 + that.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ -x build/bench/bench_step ] && [ -x build/bench/bench_side_by_side ] || tools/build.sh
@@ -37,15 +39,15 @@ gbench() {   # NAME BINARY [flags]
   local name=$1 bin=$2 out=bench/results/$1.csv tmp before after
   shift 2
   tmp=$(mktemp)
-  before=$(bench/round_trip.sh)
+  before=$(bench/round_trip.sh) speed_before=$(bench/core_speed.sh)
   # Repetitions interleaved at random: a slow spell of the shared host (it
   # happens, for minutes, +40%) then spreads over the cases instead of one case.
   "$bin" --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
     --benchmark_enable_random_interleaving=true \
     --benchmark_out="$tmp" --benchmark_out_format=csv "$@"
-  after=$(bench/round_trip.sh)
+  after=$(bench/round_trip.sh) speed_after=$(bench/core_speed.sh)
   {
-    echo "# cpu: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc --all) cores; $(date -u +%Y-%m-%d); load average before $(cut -d' ' -f1-3 /proc/loadavg); core-to-core round trip $before ns before, $after ns after"
+    echo "# cpu: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc --all) cores; $(date -u +%Y-%m-%d); load average before $(cut -d' ' -f1-3 /proc/loadavg); core-to-core round trip $before ns before, $after ns after; slower core's speed $speed_before before, $speed_after after"
     sed -n '/^name,/,$p' "$tmp"
   } > "$out"
   rm -f "$tmp"

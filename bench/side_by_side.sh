@@ -88,6 +88,7 @@ run_case() {   # code|model|threads
 cpu="$(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc --all) cores"
 load_before=$(cut -d' ' -f1-3 /proc/loadavg)
 trip_before=$(bench/round_trip.sh)   # the host's two-core mode (bench/core_latency.cpp)
+speed_before=$(bench/core_speed.sh)
 raw=$(mktemp)
 trap 'rm -f "$raw"' EXIT
 # Rounds of every case in turn: a slow spell of the shared host spreads over the cases.
@@ -99,12 +100,13 @@ for ((k = 1; k <= repeats; k++)); do
 done
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)
 trip_after=$(bench/round_trip.sh)
+speed_after=$(bench/core_speed.sh)
 
 # Per case: best and median ns per particle-step; every code must read grainlab's mass
 # and see grainlab's contacts at the start.
 disks=$(sed -n 's/^\([0-9]*\) atoms$/\1/p' $dir/packing.data)
 {
-  echo "# cpu: $cpu; $(date -u +%Y-%m-%d); load average (1/5/15 min) $load_before before, $load_after after; core-to-core round trip $trip_before ns before, $trip_after ns after; $disks disks, $warmup warm-up + $steps timed steps, best and median of $repeats"
+  echo "# cpu: $cpu; $(date -u +%Y-%m-%d); load average (1/5/15 min) $load_before before, $load_after after; core-to-core round trip $trip_before ns before, $trip_after ns after; slower core's speed $speed_before before, $speed_after after; $disks disks, $warmup warm-up + $steps timed steps, best and median of $repeats"
   echo "code,model,threads_or_ranks,best_ns_per_particle_step,median_ns_per_particle_step,runs_ns,mass_kg,disk_disk_contacts_start,wall_contacts_start,disk_disk_contacts_end,wall_contacts_end"
   awk -v n="$disks" -v steps="$steps" '
     { key = $1 "," $2 "," $3; if (!(key in seen)) { order[++m] = key; seen[key] = 1 }

@@ -40,7 +40,22 @@ def mode(first_line):
         return text
     slow = SLOW_ROUND_TRIP_NS
     kind = "the slow mode" if min(values) > slow else "the fast mode" if max(values) <= slow else "the mode changed"
-    return f"{text}: {kind} (slow: > {slow} ns)"
+    return f"{text}: {kind} (slow: > {slow} ns)" + core_speed(first_line)
+
+
+def core_speed(first_line):
+    """The slower core's speed relative to the faster, before and after a run (bench/core_speed.sh),
+    and the two-thread speed-up it allows; '' where the line does not give it."""
+    m = re.search(r"slower core's speed (\S+) before, (\S+) after", first_line or "")
+    if not m:
+        return ""
+    try:
+        low = min(float(m.group(1)), float(m.group(2)))
+    except ValueError:
+        return ""
+    if low != low:
+        return ""
+    return f"; slower core at {m.group(1)} / {m.group(2)} of the faster: two threads at most {1 + low:.2f}x"
 
 
 def medians(rows):
