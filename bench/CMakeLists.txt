@@ -1,8 +1,8 @@
 find_package(benchmark REQUIRED)
 
 # Scenes shared by the benchmarks (and usable by tests).
-add_library(grainlab_bench_scenes STATIC dense_packing.cpp)
-target_link_libraries(grainlab_bench_scenes PUBLIC grainlab_core PRIVATE grainlab_warnings)
+add_library(grainlab_bench_scenes STATIC dense_packing.cpp core_placement.cpp)
+target_link_libraries(grainlab_bench_scenes PUBLIC grainlab_core Threads::Threads PRIVATE grainlab_warnings)
 # The benchmarks sit above every layer: "bench/dense_packing.hpp" from the root.
 target_include_directories(grainlab_bench_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 
@@ -22,4 +22,4 @@ target_link_libraries(bench_bound PRIVATE grainlab_bench_scenes benchmark::bench
 
 # The round trip of a cache line between two cores (the host's two-thread mode).
 add_executable(bench_core_latency core_latency.cpp)
-target_link_libraries(bench_core_latency PRIVATE Threads::Threads grainlab_warnings)
+target_link_libraries(bench_core_latency PRIVATE grainlab_bench_scenes grainlab_warnings)

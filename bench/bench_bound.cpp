@@ -7,11 +7,13 @@
 
 #include <map>
 
+#include "bench/core_placement.hpp"
 #include "bench/dense_packing.hpp"
 
 namespace {
 
 void step_bound(benchmark::State& state) {
+    grainlab::bench::place_for(1);   // on the faster core (bench/core_placement.hpp)
     static std::map<std::size_t, grainlab::bench::Packing> cache;
     const auto count = static_cast<std::size_t>(state.range(0));
     auto it = cache.find(count);

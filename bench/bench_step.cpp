@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <map>
 
+#include "bench/core_placement.hpp"
 #include "bench/dense_packing.hpp"
 #include "core/measure.hpp"
 #include "core/memory.hpp"
@@ -80,6 +81,7 @@ void report(benchmark::State& state, const grainlab::Scene& s, std::uint64_t ste
 // starts from the same state; the copy's first steps (the pair-list rebuild a
 // copy or a changed setting asks for) are not timed.
 void time_steps(benchmark::State& state, grainlab::Scene& s) {
+    grainlab::bench::place_for(s.settings().threads);   // one thread: on the faster core
     s.step(10);
     const grainlab::StageTimes t0 = s.stage_times();
     std::uint64_t steps = 0;

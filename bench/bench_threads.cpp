@@ -14,6 +14,7 @@
 
 #include <map>
 
+#include "bench/core_placement.hpp"
 #include "bench/dense_packing.hpp"
 
 namespace {
@@ -34,7 +35,8 @@ const Packing& packing(std::size_t count) {
     return it->second;
 }
 
-// A process spinning on CPU 1 for the lifetime of this object.
+// A process spinning on the slower CPU (CPU 1 where they are alike) for the
+// lifetime of this object; the one-thread rows run on the faster one.
 class BusyCore {
 public:
     BusyCore() {
@@ -42,7 +44,8 @@ public:
         if (pid_ == 0) {
             cpu_set_t one;
             CPU_ZERO(&one);
-            CPU_SET(1, &one);
+            const int slower = grainlab::bench::measured_cores().slower;
+            CPU_SET(slower >= 0 ? slower : 1, &one);
             sched_setaffinity(0, sizeof one, &one);
             for (volatile unsigned long spin = 0;; spin = spin + 1) {
             }
@@ -73,6 +76,7 @@ void step_on(benchmark::State& state, Machine machine) {
     grainlab::Scene s = *base.scene;
     s.set_threads(static_cast<unsigned>(state.range(0)));
     s.set_adaptive_threads(machine != Machine::busy_all_threads);
+    grainlab::bench::place_for(static_cast<unsigned>(state.range(0)));
     BusyCore* busy = nullptr;
     if (machine != Machine::quiet) busy = new BusyCore;
     const grainlab::StageTimes t0 = s.stage_times();

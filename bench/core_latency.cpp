@@ -9,8 +9,10 @@
 //   build/bench/bench_core_latency speed
 //       prints the speed of the slower of the two CPUs relative to the faster (1 = the same), on a
 //       vectorised multiply-add over 512 KB that stays in the L2 cache, pinned to each CPU in turn,
-//       best of 7 each: in the slow mode the second vCPU has run 0.65-0.8 of the first (its
-//       physical core shared, it seems), and a two-thread run then cannot reach 1 + that ratio.
+//       best of 7 each (bench/core_placement.hpp): in the slow mode the second vCPU has run at
+//       0.65-0.8 of the first, and a two-thread run then cannot reach 1 + that ratio
+//   build/bench/bench_core_latency faster
+//       prints the faster CPU's number (-1 with fewer than 2), for taskset
 #include <pthread.h>
 #include <sched.h>
 
@@ -23,25 +25,11 @@
 #include <thread>
 #include <vector>
 
+#include "bench/core_placement.hpp"
+
 namespace {
 
-bool pin_to(int cpu) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(cpu, &set);
-    return pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0;
-}
-
-// The CPUs this process may run on, in order.
-std::vector<int> allowed_cpus() {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    std::vector<int> cpus;
-    if (sched_getaffinity(0, sizeof set, &set) != 0) return cpus;
-    for (int c = 0; c < CPU_SETSIZE; ++c)
-        if (CPU_ISSET(c, &set)) cpus.push_back(c);
-    return cpus;
-}
+using namespace grainlab::bench;
 
 // Mean round trip over `exchanges` passes, the threads on CPUs a and b; NaN
 // where either thread could not be pinned (two threads on one core would
@@ -69,39 +57,24 @@ double round_trip_ns(int a, int b, int exchanges) {
     return pinned && other_pinned.load() ? seconds / exchanges * 1e9 : NAN;
 }
 
-// Seconds of one pass of the probe's work on the calling thread.
-double stream_seconds(std::vector<double>& a) {
-    const auto start = std::chrono::steady_clock::now();
-    for (int pass = 0; pass < 100; ++pass)
-        for (double& x : a) x = x * 0.9999999 + 1e-8;
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-// The slower CPU's speed over the faster one's, NaN where either cannot be pinned.
-double speed_ratio(int a, int b) {
-    std::vector<double> work(1 << 16, 1.0);
-    double best_a = INFINITY, best_b = INFINITY;
-    for (int r = 0; r < 7; ++r) {
-        if (!pin_to(a)) return NAN;
-        best_a = std::min(best_a, stream_seconds(work));
-        if (!pin_to(b)) return NAN;
-        best_b = std::min(best_b, stream_seconds(work));
-    }
-    volatile double keep = work[work.size() / 2];   // the work is used
-    (void)keep;
-    return std::min(best_a, best_b) / std::max(best_a, best_b);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-    const std::vector<int> cpus = allowed_cpus();
+    const std::vector<int>& cpus = process_cpus();
     if (cpus.size() < 2) {
         std::puts("nan");
         return 0;
     }
     if (argc > 1 && std::string(argv[1]) == "speed") {
-        std::printf("%.2f\n", speed_ratio(cpus[0], cpus[1]));
+        const CorePair& cores = measured_cores();
+        if (cores.faster < 0)
+            std::puts("nan");
+        else
+            std::printf("%.2f\n", cores.ratio);
+        return 0;
+    }
+    if (argc > 1 && std::string(argv[1]) == "faster") {
+        std::printf("%d\n", measured_cores().faster);
         return 0;
     }
     std::vector<double> runs;

@@ -69,18 +69,20 @@ parse_log() {   # code model threads < log
 
 run_case() {   # code|model|threads
   IFS='|' read -r code model t <<< "$1"
+  local pin=()
+  if [ "$t" = 1 ] && [ "${faster:--1}" -ge 0 ]; then pin=(taskset -c "$faster"); fi
   case "$code" in
     grainlab)
-      "$sbs" run $dir threads="$t" rolling="$model" warmup="$warmup" steps="$steps" |
+      "${pin[@]}" "$sbs" run $dir threads="$t" rolling="$model" warmup="$warmup" steps="$steps" |
         sed -E 's/.*rolling=([01]).*mass=([^ ]+) disk_disk0=([0-9]+) wall0=([0-9]+) disk_disk=([0-9]+) wall=([0-9]+).*seconds=([^ ]+).*/\1 \2 \3 \4 \5 \6 \7/' |
         awk -v t="$t" '{ print "grainlab", ($1 == 1 ? "rolling" : "viscous"), t, $2, $3, $4, $5, $6, $7 }' ;;
     lammps)
       local cmd=(lmp); [ "$t" = 2 ] && cmd=("${mpi[@]}" lmp)
-      "${cmd[@]}" -in bench/side_by_side.lmp -log none -var dir $dir -var model "$model" \
+      "${pin[@]}" "${cmd[@]}" -in bench/side_by_side.lmp -log none -var dir $dir -var model "$model" \
         -var warmup "$warmup" -var steps "$steps" | parse_log lammps "$model" "$t" ;;
     liggghts)
       local cmd=(liggghts); [ "$t" = 2 ] && cmd=("${mpi[@]}" liggghts)
-      "${cmd[@]}" -in bench/side_by_side.liggghts -log none -var dir $dir -var rolling "$model" \
+      "${pin[@]}" "${cmd[@]}" -in bench/side_by_side.liggghts -log none -var dir $dir -var rolling "$model" \
         -var warmup "$warmup" -var steps "$steps" | parse_log liggghts "$([ "$model" = 1 ] && echo rolling || echo hooke)" "$t" ;;
   esac
 }
@@ -89,6 +91,10 @@ cpu="$(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc --all) cores"
 load_before=$(cut -d' ' -f1-3 /proc/loadavg)
 trip_before=$(bench/round_trip.sh)   # the host's two-core mode (bench/core_latency.cpp)
 speed_before=$(bench/core_speed.sh)
+# One-thread and one-rank runs of every code on the faster CPU (the two may differ:
+# bench/core_placement.hpp), two threads and two ranks free.
+faster=$( [ -x build/bench/bench_core_latency ] && build/bench/bench_core_latency faster || echo -1 )
+command -v taskset > /dev/null || faster=-1
 raw=$(mktemp)
 trap 'rm -f "$raw"' EXIT
 # Rounds of every case in turn: a slow spell of the shared host spreads over the cases.
@@ -106,7 +112,7 @@ speed_after=$(bench/core_speed.sh)
 # and see grainlab's contacts at the start.
 disks=$(sed -n 's/^\([0-9]*\) atoms$/\1/p' $dir/packing.data)
 {
-  echo "# cpu: $cpu; $(date -u +%Y-%m-%d); load average (1/5/15 min) $load_before before, $load_after after; core-to-core round trip $trip_before ns before, $trip_after ns after; slower core's speed $speed_before before, $speed_after after; $disks disks, $warmup warm-up + $steps timed steps, best and median of $repeats"
+  echo "# cpu: $cpu; $(date -u +%Y-%m-%d); load average (1/5/15 min) $load_before before, $load_after after; core-to-core round trip $trip_before ns before, $trip_after ns after; slower core's speed $speed_before before, $speed_after after; one-thread runs on CPU $faster; $disks disks, $warmup warm-up + $steps timed steps, best and median of $repeats"
   echo "code,model,threads_or_ranks,best_ns_per_particle_step,median_ns_per_particle_step,runs_ns,mass_kg,disk_disk_contacts_start,wall_contacts_start,disk_disk_contacts_end,wall_contacts_end"
   awk -v n="$disks" -v steps="$steps" '
     { key = $1 "," $2 "," $3; if (!(key in seen)) { order[++m] = key; seen[key] = 1 }

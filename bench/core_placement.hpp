@@ -1,0 +1,32 @@
+// Which core a benchmark's rows run on. On this kind of shared host the two
+// vCPUs are sometimes unequal (in the host's slow mode the second has run at
+// 0.65-0.8 of the first, for minutes at a time) and a process lands on either:
+// one run of bench_step put its one-thread rows on the slower one and read
+// 16.3 ns per particle-step for the 11.9 of the faster. So the one-thread rows
+// run pinned to the faster CPU (measured once per process), rows with more
+// threads on every CPU the process may use, and a competing busy process on
+// the slower CPU.
+#pragma once
+
+#include <vector>
+
+namespace grainlab::bench {
+
+// The CPUs the process was started on, in order (taken at the first call).
+const std::vector<int>& process_cpus();
+// Pins the calling thread to one CPU; false where it cannot.
+bool pin_to(int cpu);
+// Seconds of a fixed L2-resident vectorised loop on the calling thread, best of `tries`.
+double probe_seconds(int tries);
+// The faster and the slower of the process's first two CPUs by the probe, pinned to
+// each in turn (measured once); both -1 with fewer than two CPUs.
+struct CorePair {
+    int faster = -1, slower = -1;
+    double ratio = 1.0;   // the slower one's speed over the faster one's
+};
+const CorePair& measured_cores();
+// One thread: the calling thread pinned to the faster CPU. More: free to run on
+// every CPU of the process again (threads it creates inherit this).
+void place_for(unsigned threads);
+
+}  // namespace grainlab::bench
