@@ -29,13 +29,22 @@ void ThreadGovernor::reset(unsigned threads) {
 
 void ThreadGovernor::record(double seconds) {
     if (max_ == 1) return;
+    const bool hopeless_step = trial_ && per_step_[best_] > 0.0 && seconds > kHopeless * per_step_[best_];
+    if (switched_) {
+        // The first step on a new count moves the rows between the cores' caches
+        // (5792 disks in the host's slow mode: about two steps' worth), which a
+        // short trial would count against the new count and a window after a
+        // trial against the old: it is not measured, unless it shows a trial
+        // hopeless on its own (a descheduled worker).
+        switched_ = false;
+        if (!hopeless_step) return;
+    }
     seconds_ += seconds;
     ++steps_;
     // A trial, like a count's first measurement, lasts kTrialSteps steps; one
-    // whose first step is hopelessly slow (a descheduled worker) ends there.
+    // with a hopelessly slow step (a descheduled worker) ends there.
     const bool short_window = trial_ || per_step_[current_] == 0.0;
-    const bool hopeless = trial_ && per_step_[best_] > 0.0 && seconds_ > kHopeless * steps_ * per_step_[best_];
-    if (steps_ == (short_window ? kTrialSteps : kWindow) || hopeless) end_window();
+    if (steps_ == (short_window ? kTrialSteps : kWindow) || hopeless_step) end_window();
 }
 
 void ThreadGovernor::end_window() {
@@ -62,13 +71,15 @@ void ThreadGovernor::end_window() {
 }
 
 void ThreadGovernor::choose_next() {
+    const unsigned before = current_;
     current_ = best_;
     for (unsigned c = 1; c <= max_; ++c) {
         if (c == best_ || !candidate(c, max_) || next_trial_[c] > window_) continue;
         current_ = c;
         trial_ = true;
-        return;
+        break;
     }
+    switched_ = current_ != before;
 }
 
 }  // namespace grainlab

@@ -311,16 +311,20 @@ TEST(Threads, PhasesMayWaitOnEarlierPhases) {
 
 // The governor on a model machine: a step on c threads takes cost(c)
 // seconds. Returns the time of `steps` steps and the mean count used.
+// `switching`: what the first step on a new count costs on top (the rows
+// moving between the cores' caches).
 template <typename Cost>
-std::pair<double, double> governed(unsigned threads, std::uint64_t steps, Cost cost) {
+std::pair<double, double> governed(unsigned threads, std::uint64_t steps, Cost cost, double switching = 0.0) {
     ThreadGovernor g;
     g.reset(threads);
     double seconds = 0.0, used = 0.0;
+    unsigned last = 1;
     for (std::uint64_t k = 0; k < steps; ++k) {
         const unsigned c = g.threads();
         EXPECT_GE(c, 1u);
         EXPECT_LE(c, threads);
-        const double dt = cost(c, k);
+        const double dt = cost(c, k) + (c != last ? switching : 0.0);
+        last = c;
         seconds += dt;
         used += c;
         g.record(dt);
@@ -338,7 +342,7 @@ TEST(Threads, GovernorKeepsToTheCountThatPays) {
     auto quiet = [](unsigned c, std::uint64_t) { return c == 2 ? 1.0 / 1.9 : 1.0; };
     auto busy = [](unsigned c, std::uint64_t) { return c == 2 ? 10.0 : 1.0; };
     const auto [quiet_time, quiet_used] = governed(2, steps, quiet);
-    EXPECT_LT(quiet_time, 1.02 * double(steps) / 1.9);
+    EXPECT_LT(quiet_time, 1.03 * double(steps) / 1.9);
     EXPECT_GT(quiet_used, 1.98);
     const auto [busy_time, busy_used] = governed(2, steps, busy);
     EXPECT_LT(busy_time, 1.03 * double(steps));
@@ -353,23 +357,48 @@ TEST(Threads, GovernorKeepsToTheCountThatPays) {
     EXPECT_NEAR(four_used, 2.0, 0.05);
 }
 
+// A change of count costs a step of its own (the rows move between the cores'
+// caches: about two steps' worth at 5792 disks in the host's slow mode); the
+// governor must not hold it against either count, or it keeps to whichever it
+// started on where they differ by little (two threads 1.13x one: a trial of
+// two steps with the switch counted measured 1.9x the cost of one thread).
+TEST(Threads, GovernorLooksPastTheCostOfSwitching) {
+    const std::uint64_t steps = 20000;
+    const auto [gain_time, gain_used] = governed(2, steps, [](unsigned c, std::uint64_t) {
+        return c == 2 ? 0.88 : 1.0;
+    }, 2.0);
+    EXPECT_GT(gain_used, 1.95);
+    EXPECT_LT(gain_time, 1.02 * 0.88 * double(steps));
+    const auto [loss_time, loss_used] = governed(2, steps, [](unsigned c, std::uint64_t) {
+        return c == 2 ? 1.13 : 1.0;
+    }, 2.0);
+    EXPECT_LT(loss_used, 1.05);
+    EXPECT_LT(loss_time, 1.02 * double(steps));
+    // And where two threads pay well, with the fast mode's cheaper switch.
+    const auto [fast_time, fast_used] = governed(2, steps, [](unsigned c, std::uint64_t) {
+        return c == 2 ? 0.55 : 1.0;
+    }, 0.6);
+    EXPECT_GT(fast_used, 1.98);
+    EXPECT_LT(fast_time, 1.02 * 0.55 * double(steps));
+}
+
 // A fresh scene's first steps (a benchmark's repetition, a protocol's first
 // stage: 800 steps at 100k disks are two seconds): the trials and the first
 // measurements must cost little there too. Before the trials were cut to two
 // steps and the first count to one thread, the quiet case lost 5.4% (three
 // windows of one thread), the busy one 14% with two threads 2x slower and 85%
-// with them 10x slower (its first four windows on two); now 1.4%, 1.3%, 5.6%.
+// with them 10x slower (its first four windows on two); now 1.9%, 1.9%, 5.6%.
 TEST(Threads, GovernorLosesLittleInTheFirstSteps) {
     const std::uint64_t steps = 800;
     const auto [quiet_time, quiet_used] = governed(2, steps, [](unsigned c, std::uint64_t) {
         return c == 2 ? 1.0 / 1.9 : 1.0;
     });
-    EXPECT_LT(quiet_time, 1.02 * double(steps) / 1.9);
+    EXPECT_LT(quiet_time, 1.03 * double(steps) / 1.9);
     EXPECT_GT(quiet_used, 1.97);
     const auto [busy_time, busy_used] = governed(2, steps, [](unsigned c, std::uint64_t) {
         return c == 2 ? 2.0 : 1.0;
     });
-    EXPECT_LT(busy_time, 1.02 * double(steps));
+    EXPECT_LT(busy_time, 1.03 * double(steps));
     EXPECT_LT(busy_used, 1.03);
     const auto [stalled_time, stalled_used] = governed(2, steps, [](unsigned c, std::uint64_t) {
         return c == 2 ? 10.0 : 1.0;
