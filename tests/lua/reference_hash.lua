@@ -6,7 +6,7 @@
 -- compiler contract a*b+c, baseline x86-64 (the sanitizer build) does not.
 -- tests/lua/CMakeLists.txt detects the class and passes it as fp=.
 local p = grainlab.params{fp = "fma", record = false}
-local references = {fma = "b1229e9bb6536715", plain = "680fde158e3ce998"}
+local references = {fma = "8afb4590db108ce5", plain = "7adb4c4d0f11a5f3"}
 local reference = references[p.fp] or error("fp must be fma or plain, got " .. p.fp)
 local scene = grainlab.scene{gravity = {0, -9.81}, local_damping = 0.7}
 scene:material{friction = 0.5, rolling_friction = 0.1}
@@ -14,7 +14,10 @@ scene:box{xmin = 0, ymin = 0, xmax = 0.02, ymax = 0.03}
 scene:fill{region = {0, 0, 0.02, 0.03}, count = 100, radius = {0.75e-3, 1e-3}, seed = 11}
 local t = scene:clump_template{delta = 1.1}
 scene:fill{region = {0, 0, 0.02, 0.03}, count = 20, radius = {0.75e-3, 1e-3}, template = t, seed = 12}
-scene:step(5000)
+-- 100,000 steps: the grains have landed and formed a pile (about 140 contacts).
+-- After the 5000 steps of before only one contact had formed, so the hash did
+-- not see the contact laws: the rolling torque's new order (7e0ed51) kept it.
+scene:step(100000)
 local hash = scene:state_hash()
 if p.record then print(hash) return end
 if hash ~= reference then
