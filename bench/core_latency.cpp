@@ -9,8 +9,8 @@
 //   build/bench/bench_core_latency speed
 //       prints the speed of the slower of the two CPUs relative to the faster (1 = the same), on a
 //       vectorised multiply-add over 512 KB that stays in the L2 cache, pinned to each CPU in turn,
-//       best of 7 each (bench/core_placement.hpp): in the slow mode the second vCPU has run at
-//       0.65-0.8 of the first, and a two-thread run then cannot reach 1 + that ratio
+//       best of 7 each (bench/core_placement.hpp): the second vCPU has run at 0.72-0.80 of the
+//       first for an hour at a time, and a two-thread run then cannot reach 1 + that ratio
 //   build/bench/bench_core_latency faster
 //       prints the faster CPU's number (-1 with fewer than 2), for taskset
 #include <pthread.h>

@@ -1,6 +1,7 @@
 // Which core a benchmark's rows run on. On this kind of shared host the two
-// vCPUs are sometimes unequal (in the host's slow mode the second has run at
-// 0.65-0.8 of the first, for minutes at a time) and a process lands on either:
+// vCPUs are sometimes unequal (on 2026-12-24, for about an hour, the second ran
+// at 0.72-0.80 of the first on the probe below and at 0.73 on the frictional
+// step; then at 0.99 again) and a process lands on either:
 // one run of bench_step put its one-thread rows on the slower one and read
 // 16.3 ns per particle-step for the 11.9 of the faster. So the one-thread rows
 // run pinned to the faster CPU (measured once per process), rows with more

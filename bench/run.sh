@@ -26,8 +26,9 @@
 # cores before and after (bench/round_trip.sh): this kind of shared host is
 # sometimes in a fast mode (90-120 ns) and sometimes in a slow one (300-500 ns),
 # for minutes at a time, and the 2-thread rows follow it; and the slower core's
-# speed relative to the faster (bench/core_speed.sh): in the slow mode the second
-# vCPU has run at 0.65-0.8 of the first, which caps two threads at 1 + that.
+# speed relative to the faster (bench/core_speed.sh): the second vCPU has run at
+# 0.72-0.80 of the first for an hour at a time, which caps two threads at 1 + that.
+# The one-thread rows run on the faster CPU (bench/core_placement.hpp).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ -x build/bench/bench_step ] && [ -x build/bench/bench_side_by_side ] || tools/build.sh
