@@ -39,18 +39,15 @@ void unpin() {
 }
 }  // namespace
 
-double probe_seconds(int tries) {
+double probe_seconds() {
     static std::vector<double> work(1 << 16, 1.0);   // 512 KB: in the L2 cache
-    double best = INFINITY;
-    for (int t = 0; t < tries; ++t) {
-        const auto start = std::chrono::steady_clock::now();
-        for (int pass = 0; pass < 100; ++pass)
-            for (double& x : work) x = x * 0.9999999 + 1e-8;
-        best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    }
+    const auto start = std::chrono::steady_clock::now();
+    for (int pass = 0; pass < 100; ++pass)
+        for (double& x : work) x = x * 0.9999999 + 1e-8;
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     volatile double keep = work[work.size() / 2];   // the loop's result is used
     (void)keep;
-    return best;
+    return seconds;
 }
 
 const CorePair& measured_cores() {
@@ -62,9 +59,9 @@ const CorePair& measured_cores() {
         double a = INFINITY, b = INFINITY;
         for (int r = 0; r < 7; ++r) {
             if (!pin_to(cpus[0])) break;
-            a = std::min(a, probe_seconds(1));
+            a = std::min(a, probe_seconds());
             if (!pin_to(cpus[1])) break;
-            b = std::min(b, probe_seconds(1));
+            b = std::min(b, probe_seconds());
         }
         unpin();
         if (!std::isfinite(a) || !std::isfinite(b)) return p;

@@ -17,8 +17,8 @@ namespace grainlab::bench {
 const std::vector<int>& process_cpus();
 // Pins the calling thread to one CPU; false where it cannot.
 bool pin_to(int cpu);
-// Seconds of a fixed L2-resident vectorised loop on the calling thread, best of `tries`.
-double probe_seconds(int tries);
+// Seconds of one pass of a fixed L2-resident vectorised loop on the calling thread.
+double probe_seconds();
 // The faster and the slower of the process's first two CPUs by the probe, pinned to
 // each in turn (measured once); both -1 with fewer than two CPUs.
 struct CorePair {

@@ -317,7 +317,7 @@ void linear_disk_contacts(const DiskContactArgs& a) {
             if constexpr (!kFusedLoads) {
                 _mm512_store_pd(out_fx + q0, fx);
                 _mm512_store_pd(out_fy + q0, fy);
-                if constexpr (!(kFric && kRoll)) {
+                if constexpr (kFric && !kRoll) {   // the loads' loop reads them only then
                     _mm512_store_pd(out_s + q0, s);
                     _mm512_store_pd(out_ai + q0, arm_i);
                     _mm512_store_pd(out_aj + q0, arm_j);

@@ -7,11 +7,12 @@
 // losing trial doubles the wait before that count is tried again, so on a
 // machine where a second thread does not pay (a busy core: every stage then
 // waits for a descheduled worker) the steps run on one thread at the cost of a
-// rare trial of three steps, and on a quiet machine on all of them. The trials are short because a whole window of
-// the losing count was what they cost: 100k disks, a fresh scene's first 800
-// steps, 4-5% of the time on a quiet machine (a window of one thread at 1.8x
-// the cost, three times) and 10% beside a busy core (its first four windows on
-// two threads before one was tried).
+// rare trial of three steps, and on a quiet machine on all of them. The trials
+// are short because a whole window of the losing count was what they cost:
+// 100k disks, a fresh scene's first 800 steps, 4-5% of the time on a quiet
+// machine (a window of one thread at 1.8x the cost, three times) and 10%
+// beside a busy core (its first four windows on two threads before one was
+// tried).
 #pragma once
 
 #include <array>

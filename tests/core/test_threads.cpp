@@ -342,7 +342,7 @@ TEST(Threads, GovernorKeepsToTheCountThatPays) {
     auto quiet = [](unsigned c, std::uint64_t) { return c == 2 ? 1.0 / 1.9 : 1.0; };
     auto busy = [](unsigned c, std::uint64_t) { return c == 2 ? 10.0 : 1.0; };
     const auto [quiet_time, quiet_used] = governed(2, steps, quiet);
-    EXPECT_LT(quiet_time, 1.03 * double(steps) / 1.9);
+    EXPECT_LT(quiet_time, 1.02 * double(steps) / 1.9);
     EXPECT_GT(quiet_used, 1.98);
     const auto [busy_time, busy_used] = governed(2, steps, busy);
     EXPECT_LT(busy_time, 1.03 * double(steps));
