@@ -37,8 +37,8 @@ void unpin() {
     for (int c : process_cpus()) CPU_SET(c, &set);
     pthread_setaffinity_np(pthread_self(), sizeof set, &set);
 }
-}  // namespace
 
+// Seconds of one pass of a fixed L2-resident vectorised loop on the calling thread.
 double probe_seconds() {
     static std::vector<double> work(1 << 16, 1.0);   // 512 KB: in the L2 cache
     const auto start = std::chrono::steady_clock::now();
@@ -49,6 +49,7 @@ double probe_seconds() {
     (void)keep;
     return seconds;
 }
+}  // namespace
 
 const CorePair& measured_cores() {
     static const CorePair pair = [] {
