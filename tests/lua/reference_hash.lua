@@ -1,9 +1,11 @@
 -- A recorded reference state: a fixed scene must give this exact state hash.
 -- It changes when the physics or the summation order changes on purpose (then
 -- record the new values here: `grainlab reference_hash.lua fp=fma record=true`
--- in each build) and with the floating-point class of the build: a target with
--- fused multiply-add (-march=native on x86-64-v3 and later CPUs) lets the
--- compiler contract a*b+c, baseline x86-64 (the sanitizer build) does not.
+-- in the Release build, `fp=plain` in the portable one) and with the
+-- floating-point class of the build: a target with fused multiply-add
+-- (-march=native on x86-64-v3 and later CPUs, the Release and sanitizer
+-- builds) lets the compiler contract a*b+c, baseline x86-64 (the portable
+-- build, `tools/test.sh portable`) does not.
 -- tests/lua/CMakeLists.txt detects the class and passes it as fp=.
 local p = grainlab.params{fp = "fma", record = false}
 local references = {fma = "8afb4590db108ce5", plain = "7adb4c4d0f11a5f3"}
